@@ -1,0 +1,4 @@
+# No curriculum: the full training tilt distribution from the first iteration.
+name: none
+start_scale: 1.0
+ramp_fraction: 0.0

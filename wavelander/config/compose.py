@@ -1,0 +1,101 @@
+"""Compose a RootConfig from conf/ and command-line overrides, turning Hydra's errors into one-line ones."""
+
+from __future__ import annotations
+
+import re
+from importlib import resources
+from pathlib import Path
+
+from hydra import compose as hydra_compose
+from hydra import initialize_config_dir
+from hydra.core.config_store import ConfigStore
+from hydra.core.global_hydra import GlobalHydra
+from hydra.errors import ConfigCompositionException, MissingConfigException, OverrideParseException
+from omegaconf import DictConfig, OmegaConf
+from omegaconf.errors import ConfigKeyError, OmegaConfBaseException, ValidationError
+
+from wavelander.config.fields import validate
+from wavelander.config.root import RootConfig
+from wavelander.errors import ConfigError
+
+GROUPS = ("wave", "vehicle", "reward", "curriculum", "ppo", "eval")
+"""Config groups with presets under conf/<group>/."""
+
+
+def config_dir() -> Path:
+    """The conf/ folder, found through the installed package so that a non-editable install works too."""
+    return Path(str(resources.files("wavelander.conf")))
+
+
+def register_schemas() -> None:
+    """Register the root schema so that conf/config.yaml's defaults list can extend it."""
+    ConfigStore.instance().store(name="wavelander_schema", node=RootConfig)
+
+
+def available_options(group: str) -> list[str]:
+    """Preset names of a config group, from the YAML files in conf/<group>/."""
+    return sorted(p.stem for p in (config_dir() / group).glob("*.yaml"))
+
+
+def _missing_option(error: MissingConfigException, overrides: list[str]) -> ConfigError:
+    for group in GROUPS:
+        for item in overrides:
+            key, _, value = item.lstrip("+~").partition("=")
+            if key == group and value not in available_options(group):
+                options = ", ".join(available_options(group))
+                return ConfigError(
+                    f"unknown {group} option '{value}'",
+                    fix=f"choose one of {group}: {options}",
+                )
+    return ConfigError(str(error).splitlines()[0], fix="check the group names in your overrides")
+
+
+def _omegaconf_error(error: OmegaConfBaseException) -> ConfigError:
+    key = getattr(error, "full_key", None) or "?"
+    if isinstance(error, ConfigKeyError):
+        return ConfigError(f"'{key}' is not a config option", fix="run with --dry-run to list the valid keys")
+    if isinstance(error, ValidationError):
+        message = str(error).splitlines()[0]
+        expected = re.search(r"of type '(\w+)'|to (\w+)", message)
+        kind = next((g for g in expected.groups() if g), "the declared type") if expected else "the declared type"
+        return ConfigError(f"{key}: {message}", fix=f"give {key} a value of type {kind}")
+    return ConfigError(str(error).splitlines()[0], fix="check your overrides")
+
+
+def compose_dict(overrides: list[str]) -> DictConfig:
+    """Compose conf/config.yaml with the overrides into a typed DictConfig (no range checks yet)."""
+    register_schemas()
+    GlobalHydra.instance().clear()
+    try:
+        with initialize_config_dir(config_dir=str(config_dir()), version_base=None):
+            return hydra_compose(config_name="config", overrides=list(overrides))
+    except MissingConfigException as error:
+        raise _missing_option(error, overrides) from None
+    except OverrideParseException as error:
+        raise ConfigError(f"cannot parse override: {str(error).splitlines()[0]}", fix="write overrides as key=value") from None
+    except ConfigCompositionException as error:
+        cause = error.__cause__
+        if isinstance(cause, OmegaConfBaseException):
+            raise _omegaconf_error(cause) from None
+        if isinstance(cause, MissingConfigException):
+            raise _missing_option(cause, overrides) from None
+        raise ConfigError(str(error).splitlines()[0], fix="check your overrides") from None
+    except OmegaConfBaseException as error:
+        raise _omegaconf_error(error) from None
+    finally:
+        GlobalHydra.instance().clear()
+
+
+def to_config(cfg: DictConfig) -> RootConfig:
+    """Turn a composed DictConfig into a validated RootConfig object."""
+    try:
+        config = OmegaConf.to_object(cfg)
+    except OmegaConfBaseException as error:
+        raise _omegaconf_error(error) from None
+    validate(config)
+    return config
+
+
+def compose(overrides: list[str] | tuple[str, ...] = ()) -> RootConfig:
+    """Compose and validate: the config every stage runs with."""
+    return to_config(compose_dict(list(overrides)))

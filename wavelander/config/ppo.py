@@ -1,0 +1,67 @@
+"""Schema of rsl-rl's PPO and GRU actor-critic; defaults are the paper's settings (preset ppo/paper)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from wavelander.config.fields import bounded
+
+
+@dataclass
+class PPOConfig:
+    """PPO runner, algorithm and network settings handed to rsl-rl-lib."""
+
+    name: str = "paper"
+    """Preset label."""
+    num_envs: int = bounded(30000, ge=1)
+    """Parallel training environments."""
+    num_steps_per_env: int = bounded(64, ge=1)
+    """Rollout length per environment and iteration."""
+    max_iterations: int = bounded(1000, ge=1)
+    """PPO iterations."""
+    actor_hidden_dims: list[int] = bounded([128, 64], ge=1)
+    """Actor MLP layers after the GRU."""
+    critic_hidden_dims: list[int] = bounded([256, 128], ge=1)
+    """Critic MLP layers after the GRU."""
+    rnn_hidden_dim: int = bounded(64, ge=1)
+    """GRU hidden size of actor and critic."""
+    rnn_num_layers: int = bounded(1, ge=1)
+    """GRU layers."""
+    activation: str = "elu"
+    """Activation of the MLP layers."""
+    init_noise_std: float = bounded(1.5, gt=0.0)
+    """Initial standard deviation of the Gaussian action noise."""
+    obs_normalization: bool = True
+    """Running mean-std normalisation of the observations (baked into the exported policy)."""
+    learning_rate: float = bounded(1.0e-3, gt=0.0)
+    """Initial learning rate."""
+    schedule: str = "adaptive"
+    """Learning-rate schedule: 'adaptive' (KL-driven) or 'fixed'."""
+    desired_kl: float = bounded(0.01, gt=0.0)
+    """Target KL divergence of the adaptive schedule."""
+    num_learning_epochs: int = bounded(5, ge=1)
+    """Epochs per update."""
+    num_mini_batches: int = bounded(16, ge=1)
+    """Mini-batches per epoch."""
+    gamma: float = bounded(0.995, gt=0.0, le=1.0)
+    """Discount factor."""
+    lam: float = bounded(0.97, ge=0.0, le=1.0)
+    """GAE lambda."""
+    clip_param: float = bounded(0.2, gt=0.0)
+    """PPO clip range."""
+    entropy_coef: float = bounded(0.008, ge=0.0)
+    """Entropy bonus coefficient."""
+    value_loss_coef: float = bounded(1.0, ge=0.0)
+    """Value-loss coefficient."""
+    use_clipped_value_loss: bool = True
+    """Clip the value loss as PPO's policy loss."""
+    max_grad_norm: float = bounded(1.0, gt=0.0)
+    """Gradient-norm clip."""
+    save_interval: int = bounded(50, ge=1)
+    """Iterations between checkpoints."""
+    validation_interval: int = bounded(25, ge=1)
+    """Iterations between deterministic validation rounds."""
+    validation_episodes: int = bounded(256, ge=1)
+    """Seeded validation episodes per round."""
+    torch_threads: int = bounded(0, ge=0)
+    """torch intra-op threads on the CPU (0 = torch's default)."""

@@ -1,0 +1,49 @@
+"""The composed configuration of one wavelander run."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from wavelander.config.curriculum import CurriculumConfig
+from wavelander.config.env import EnvConfig
+from wavelander.config.evaluation import EvalConfig
+from wavelander.config.fields import bounded
+from wavelander.config.ppo import PPOConfig
+from wavelander.config.reward import RewardConfig
+from wavelander.config.tracking import TrackingConfig
+from wavelander.config.vehicle import VehicleConfig
+from wavelander.config.wave import WaveConfig
+
+
+@dataclass
+class RootConfig:
+    """Top level: seed, device, shared control rate, and one entry per config group."""
+
+    seed: int = bounded(0, ge=0)
+    """Master seed: Python, NumPy and torch are seeded from it, and every per-episode stream derives from it."""
+    device: str = "auto"
+    """Torch device for training and policy inference: 'auto' (CUDA when present), 'cpu', 'cuda', 'cuda:N'."""
+    control_dt: float = bounded(0.02, gt=0.0)
+    """Period of the high-level policy in seconds (50 Hz), shared by training and evaluation."""
+    output_dir: str = "outputs"
+    """Folder under which run folders (and the embedded MLflow store) are written."""
+    run_name: str | None = None
+    """Name of the run folder and MLflow run; None derives it from the stage and the overrides."""
+    resume: str | None = None
+    """Run folder or MLflow run id to resume training from."""
+    wave: WaveConfig = field(default_factory=WaveConfig)
+    """Platform motion."""
+    vehicle: VehicleConfig = field(default_factory=VehicleConfig)
+    """Vehicle and its controller gains."""
+    reward: RewardConfig = field(default_factory=RewardConfig)
+    """Reward terms."""
+    curriculum: CurriculumConfig = field(default_factory=CurriculumConfig)
+    """Tilt curriculum."""
+    ppo: PPOConfig = field(default_factory=PPOConfig)
+    """PPO and network."""
+    env: EnvConfig = field(default_factory=EnvConfig)
+    """Training environment."""
+    eval: EvalConfig = field(default_factory=EvalConfig)
+    """Evaluation protocol."""
+    tracking: TrackingConfig = field(default_factory=TrackingConfig)
+    """Experiment tracking."""
