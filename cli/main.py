@@ -1,5 +1,175 @@
-"""Entry point placeholder."""
+"""The `wavelander` command: parse flags and Hydra overrides, compose the config, dispatch to a stage.
+
+Heavy libraries (torch, MuJoCo, MLflow, Hydra) are imported inside the commands, so `--help` stays fast.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from wavelander import __version__
+
+app = typer.Typer(
+    name="wavelander",
+    help="Train, evaluate, sweep and export learned landing controllers for UAVs on wave-disturbed decks.\n\n"
+    "Every command takes Hydra overrides, e.g. `wavelander train vehicle=x2 wave=60deg`.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+Overrides = Annotated[list[str] | None, typer.Argument(help="Hydra overrides, e.g. wave=60deg reward.sigma_theta=0.02")]
+DryRun = Annotated[bool, typer.Option("--dry-run", help="Print the composed config and exit without work.")]
+
+
+def _fail(message: str, code: int) -> typer.Exit:
+    typer.echo(f"error: {message}", err=True)
+    return typer.Exit(code)
+
+
+def _guarded(action: Callable[[], None]) -> None:
+    """Run a command; user errors become one line on stderr and a non-zero exit, never a traceback."""
+    from wavelander.errors import WavelanderError
+
+    try:
+        action()
+    except WavelanderError as error:
+        raise _fail(error.one_line(), error.exit_code) from None
+    except KeyboardInterrupt:
+        raise _fail("interrupted; everything finished so far is kept in the run folder under outputs/", 130) from None
+
+
+def _compose(stage: str, overrides: list[str]):
+    from wavelander.config import compose
+    from wavelander.stages import stage_overrides
+
+    full = stage_overrides(stage, overrides)
+    return compose(full), full
+
+
+def _print_config(config) -> None:
+    from omegaconf import OmegaConf
+    from rich.console import Console
+    from rich.syntax import Syntax
+
+    Console().print(Syntax(OmegaConf.to_yaml(OmegaConf.structured(config)), "yaml"))
+
+
+def _dispatch(stage: str, overrides: list[str], dry_run: bool, **options) -> None:
+    def action() -> None:
+        config, full = _compose(stage, overrides)
+        if dry_run:
+            _print_config(config)
+            return
+        from wavelander.stages import resolve, run_stage
+
+        resolve(stage)
+        run_dir = run_stage(stage, config, full, argv=sys.argv, **options)
+        typer.echo(f"run folder: {run_dir}")
+
+    _guarded(action)
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"wavelander {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def main_options(
+    version: Annotated[
+        bool, typer.Option("--version", callback=_version, is_eager=True, help="Print the version and exit.")
+    ] = False,
+) -> None:
+    """wavelander: learned landing on wave-disturbed platforms."""
+
+
+@app.command()
+def train(overrides: Overrides = None, dry_run: DryRun = False) -> None:
+    """Train the WaveLander policy with rsl-rl PPO (CPU preset without CUDA); resume with resume=<run>."""
+    _dispatch("train", overrides or [], dry_run)
+
+
+@app.command("eval")
+def evaluate(
+    overrides: Overrides = None,
+    seeds: Annotated[int | None, typer.Option(min=1, help="Paired seeds per cell.")] = None,
+    policy: Annotated[Path | None, typer.Option(help="Exported policy.pt (default: newest under outputs/).")] = None,
+    traces: Annotated[int | None, typer.Option(min=0, help="Write per-step traces of the first K seeds.")] = None,
+    grid: Annotated[str | None, typer.Option(help="Evaluation preset to run, e.g. 'paper' for the full grid.")] = None,
+    dry_run: DryRun = False,
+) -> None:
+    """Evaluate vertical strategies in MuJoCo on paired seeds and write the paper's table and figures."""
+    extra = [f"eval={grid}"] if grid else []
+    extra += [f"eval.seeds={seeds}"] if seeds is not None else []
+    extra += [f"eval.policy={policy}"] if policy is not None else []
+    extra += [f"eval.traces={traces}"] if traces is not None else []
+    _dispatch("evaluate", extra + (overrides or []), dry_run)
+
+
+@app.command()
+def export(
+    source: Annotated[str, typer.Argument(help="Training run folder, checkpoint file, or MLflow run id.")],
+    overrides: Overrides = None,
+    dry_run: DryRun = False,
+) -> None:
+    """Export a checkpoint to TorchScript and ONNX with the normaliser baked in."""
+    _dispatch("export", overrides or [], dry_run, source=source)
+
+
+@app.command()
+def ablate(overrides: Overrides = None, dry_run: DryRun = False) -> None:
+    """Sweep config values (Hydra syntax: a=1,2 b=range(3)); train and evaluate each cell."""
+    _dispatch("ablate", overrides or [], dry_run)
+
+
+@app.command()
+def reproduce(overrides: Overrides = None, dry_run: DryRun = False) -> None:
+    """Reproduce the paper's table with the shipped policy."""
+    _dispatch("reproduce", overrides or [], dry_run)
+
+
+@app.command()
+def waves(
+    overrides: Overrides = None,
+    seeds: Annotated[int, typer.Option(min=1, help="Realisations to sample.")] = 20,
+    out: Annotated[
+        Path | None, typer.Option(help="Folder for waves.json and waves.png (default: a run folder).")
+    ] = None,
+    duration: Annotated[float, typer.Option(min=0.1, help="Seconds per realisation.")] = 30.0,
+    dry_run: DryRun = False,
+) -> None:
+    """Sample platform-motion realisations and show their realised statistics and a figure."""
+    _dispatch("waves", overrides or [], dry_run, seeds=seeds, duration_s=duration, run_dir=out)
+
+
+@app.command()
+def ui(
+    overrides: Overrides = None,
+    port: Annotated[int, typer.Option(min=1, max=65535, help="Port on 127.0.0.1.")] = 5000,
+) -> None:
+    """Start the MLflow UI on 127.0.0.1 over the same store the runs log to."""
+
+    def action() -> None:
+        import subprocess
+
+        from wavelander.tracking import resolve_uri
+
+        config, _ = _compose("ui", overrides or [])
+        uri = resolve_uri(config.tracking, config.output_dir)
+        typer.echo(f"MLflow UI for {uri} on http://127.0.0.1:{port}")
+        command = [sys.executable, "-m", "mlflow", "ui", "--backend-store-uri", uri, "--host", "127.0.0.1"]
+        raise typer.Exit(subprocess.call([*command, "--port", str(port)]))
+
+    _guarded(action)
 
 
 def main() -> None:
-    """Run the wavelander CLI."""
+    """Console-script entry point."""
+    app()

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import re
 from importlib import resources
 from pathlib import Path
@@ -12,7 +13,7 @@ from hydra.core.config_store import ConfigStore
 from hydra.core.global_hydra import GlobalHydra
 from hydra.errors import ConfigCompositionException, MissingConfigException, OverrideParseException
 from omegaconf import DictConfig, OmegaConf
-from omegaconf.errors import ConfigKeyError, OmegaConfBaseException, ValidationError
+from omegaconf.errors import ConfigAttributeError, ConfigKeyError, OmegaConfBaseException, ValidationError
 
 from wavelander.config.fields import validate
 from wavelander.config.root import RootConfig
@@ -52,12 +53,12 @@ def _missing_option(error: MissingConfigException, overrides: list[str]) -> Conf
 
 def _omegaconf_error(error: OmegaConfBaseException) -> ConfigError:
     key = getattr(error, "full_key", None) or "?"
-    if isinstance(error, ConfigKeyError):
+    if isinstance(error, (ConfigKeyError, ConfigAttributeError)):
         return ConfigError(f"'{key}' is not a config option", fix="run with --dry-run to list the valid keys")
     if isinstance(error, ValidationError):
         message = str(error).splitlines()[0]
-        expected = re.search(r"of type '(\w+)'|to (\w+)", message)
-        kind = next((g for g in expected.groups() if g), "the declared type") if expected else "the declared type"
+        expected = re.search(r"converted to (\w+)", message)
+        kind = expected.group(1).lower() if expected else "the declared type"
         return ConfigError(f"{key}: {message}", fix=f"give {key} a value of type {kind}")
     return ConfigError(str(error).splitlines()[0], fix="check your overrides")
 
@@ -72,7 +73,9 @@ def compose_dict(overrides: list[str]) -> DictConfig:
     except MissingConfigException as error:
         raise _missing_option(error, overrides) from None
     except OverrideParseException as error:
-        raise ConfigError(f"cannot parse override: {str(error).splitlines()[0]}", fix="write overrides as key=value") from None
+        raise ConfigError(
+            f"cannot parse override: {str(error).splitlines()[0]}", fix="write overrides as key=value"
+        ) from None
     except ConfigCompositionException as error:
         cause = error.__cause__
         if isinstance(cause, OmegaConfBaseException):
@@ -86,8 +89,25 @@ def compose_dict(overrides: list[str]) -> DictConfig:
         GlobalHydra.instance().clear()
 
 
+def _unknown_key(cfg: DictConfig, schema: type, prefix: str = "") -> str | None:
+    """First key of cfg that the schema does not declare (Hydra's '+key=value' can add one)."""
+    declared = {f.name for f in dataclasses.fields(schema)}
+    for key in cfg:
+        if key not in declared:
+            return f"{prefix}{key}"
+        value = cfg[key]
+        if isinstance(value, DictConfig) and dataclasses.is_dataclass(OmegaConf.get_type(value)):
+            found = _unknown_key(value, OmegaConf.get_type(value), f"{prefix}{key}.")
+            if found:
+                return found
+    return None
+
+
 def to_config(cfg: DictConfig) -> RootConfig:
     """Turn a composed DictConfig into a validated RootConfig object."""
+    unknown = _unknown_key(cfg, RootConfig)
+    if unknown is not None:
+        raise ConfigError(f"'{unknown}' is not a config option", fix="run with --dry-run to list the valid keys")
     try:
         config = OmegaConf.to_object(cfg)
     except OmegaConfBaseException as error:

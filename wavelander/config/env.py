@@ -1,4 +1,10 @@
-"""Schema of the batched 1-D training environment and its domain randomisation (paper, "Training Setup")."""
+"""Schema of the batched 1-D training environment and its domain randomisation (paper, "Training Setup").
+
+The vehicle is a prismatic joint whose closed vertical velocity loop is first order:
+m_s dv/dt = c (v_ref - v), i.e. tau = m_s / c, with the mass scale m_s and the damping gain c drawn per episode.
+c is the velocity loop's proportional gain at nominal mass (a cascaded controller that computes thrust for the
+nominal mass gives exactly this tau when the true mass is m_s times the nominal one).
+"""
 
 from __future__ import annotations
 
@@ -12,27 +18,27 @@ class EnvConfig:
     """The vertical landing environment: a prismatic UAV above a wave-driven pad."""
 
     episode_length_s: float = bounded(20.0, gt=0.0)
-    """Time limit of an episode, reported to PPO as a time-out."""
-    init_height_min: float = bounded(0.5, gt=0.0)
-    """Lowest initial gear-to-pad height, in metres."""
+    """Time limit of an episode, reported to PPO as a time-out (bootstrapped, not a terminal state)."""
+    init_height_min: float = bounded(0.3, gt=0.0)
+    """Lowest initial gear-to-pad height, in metres (evaluation hands over at about 1.0-1.5 m)."""
     init_height_max: float = bounded(2.0, gt=0.0)
     """Highest initial gear-to-pad height, in metres."""
+    init_speed_max: float = bounded(0.1, ge=0.0)
+    """Initial vertical speed of the UAV drawn uniformly in [-init_speed_max, init_speed_max] m/s."""
     action_clip: float = bounded(0.45, gt=0.0)
-    """Vertical velocity command limit |v_ref| in m/s (paper, Eq. action clip)."""
+    """Vertical velocity command limit: v_ref = clip(a, -action_clip, action_clip) m/s (paper, Eq. action clip)."""
     delay_steps_max: int = bounded(3, ge=0)
-    """Action delay drawn per episode in [0, delay_steps_max] control steps."""
+    """Action delay drawn per episode in [0, delay_steps_max] control steps; the buffer starts at hover (0 m/s)."""
     mass_range: float = bounded(0.3, ge=0.0, lt=1.0)
-    """Relative mass perturbation: mass scale drawn in [1 - mass_range, 1 + mass_range]."""
-    damping_min: float = bounded(4.0, gt=0.0)
-    """Lowest velocity-loop damping gain (1/s at nominal mass) of the low-level vertical loop."""
+    """Relative mass perturbation: mass scale m_s drawn in [1 - mass_range, 1 + mass_range]."""
+    damping_min: float = bounded(3.0, gt=0.0)
+    """Lowest velocity-loop gain c (1/s at nominal mass); the velocity time constant is tau = m_s / c."""
     damping_max: float = bounded(12.0, gt=0.0)
-    """Highest velocity-loop damping gain."""
+    """Highest velocity-loop gain c; with the default mass range tau spans 0.058 s to 0.43 s."""
     obs_noise_height: float = bounded(0.02, ge=0.0)
-    """Std of the Gaussian noise on the actor's h and hdot."""
+    """Std of the Gaussian noise on the actor's h and hdot (the critic sees them clean)."""
     obs_noise_attitude: float = bounded(0.01, ge=0.0)
-    """Std of the Gaussian noise on the actor's tilt and tilt rate."""
-    physics_substeps: int = bounded(4, ge=1)
-    """Integration substeps of the vertical dynamics per control step."""
+    """Std of the Gaussian noise on the actor's tilt and tilt rate (the critic sees them clean)."""
 
     def check(self) -> tuple[list[str], str] | None:
         """Cross-field consistency: ranges must not be inverted."""

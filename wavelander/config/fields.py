@@ -77,5 +77,6 @@ def validate(config: Any, prefix: str = "") -> None:
         if problem is not None:
             keys, message = problem
             raise ConfigError(
-                f"{', '.join(prefix + k for k in keys)}: {message}", fix=f"adjust {' or '.join(prefix + k for k in keys)}"
+                f"{', '.join(prefix + k for k in keys)}: {message}",
+                fix=f"adjust {' or '.join(prefix + k for k in keys)}",
             )

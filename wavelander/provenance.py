@@ -1,0 +1,50 @@
+"""What produced a run: command line, git commit and dirty flag, package versions."""
+
+from __future__ import annotations
+
+import platform
+import subprocess
+import sys
+from importlib import metadata
+from pathlib import Path
+
+PACKAGES = ("wavelander", "torch", "mujoco", "rsl-rl-lib", "mlflow", "hydra-core", "omegaconf", "numpy")
+"""Distributions whose versions are recorded with every run."""
+
+
+def git_state() -> tuple[str, bool]:
+    """Commit of the source tree that holds this package, and whether it has uncommitted changes."""
+    here = Path(__file__).resolve().parent
+    try:
+        commit = subprocess.run(
+            ["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=10, check=True
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "-C", str(here), "status", "--porcelain"], capture_output=True, text=True, timeout=10, check=True
+        ).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return "unknown", False
+    return commit, bool(dirty)
+
+
+def package_versions() -> dict[str, str]:
+    """Installed version of each recorded distribution ('absent' where it is not installed)."""
+    versions = {}
+    for name in PACKAGES:
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            versions[name] = "absent"
+    versions["python"] = platform.python_version()
+    return versions
+
+
+def provenance(argv: list[str] | None = None) -> dict[str, object]:
+    """Everything needed to say what produced a run."""
+    commit, dirty = git_state()
+    return {
+        "command": " ".join(argv if argv is not None else sys.argv),
+        "git_commit": commit,
+        "git_dirty": dirty,
+        "versions": package_versions(),
+    }

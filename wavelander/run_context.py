@@ -1,0 +1,189 @@
+"""The one context every stage runs in: seeding, run folder, provenance, MLflow run, terminal status.
+
+Files come first: the config, overrides, command line and provenance are written to the run folder before
+anything is logged, and a stage writes its results there before logging them. A tracking failure therefore loses
+nothing; it is reported (TrackingError, non-zero exit) after the stage's files are on disk. An exception or an
+interrupt marks the run FAILED or KILLED, in MLflow and in the folder's status.json, and is re-raised.
+"""
+
+from __future__ import annotations
+
+import json
+import random
+import re
+import time
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from omegaconf import OmegaConf
+from rich.console import Console
+
+from wavelander.config.root import RootConfig
+from wavelander.errors import ConfigError, TrackingError
+from wavelander.provenance import provenance
+from wavelander.tracking import Tracker, resolve_uri
+
+
+def seed_everything(seed: int) -> None:
+    """Seed Python, NumPy's legacy global generator and torch (explicit generators are derived from seed too)."""
+    import torch
+
+    random.seed(seed)
+    np.random.seed(seed)
+    torch.manual_seed(seed)
+
+
+def resolve_device(device: str) -> str:
+    """'auto' picks CUDA when present; asking for CUDA without it is a config error."""
+    import torch
+
+    if device == "auto":
+        return "cuda" if torch.cuda.is_available() else "cpu"
+    if device.startswith("cuda") and not torch.cuda.is_available():
+        raise ConfigError(f"device={device} but CUDA is not available here", fix="use device=cpu or device=auto")
+    if not re.fullmatch(r"cpu|cuda(:\d+)?", device):
+        raise ConfigError(f"device={device} is not a torch device", fix="use device=auto, cpu, cuda or cuda:N")
+    return device
+
+
+def flatten(config: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    """Nested mapping to dotted keys, the way overrides name them."""
+    flat: dict[str, Any] = {}
+    for key, value in config.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, Mapping):
+            flat.update(flatten(value, f"{name}."))
+        else:
+            flat[name] = value
+    return flat
+
+
+def run_label(stage: str, overrides: list[str] | tuple[str, ...]) -> str:
+    """A run name that says what makes the run unique: the stage and its overrides."""
+    parts = [re.sub(r"[^A-Za-z0-9.=_-]+", "", o.replace("/", "_"))[:40] for o in overrides]
+    return "_".join([stage, *[p for p in parts if p]])[:120]
+
+
+def _new_run_dir(root: Path, label: str) -> Path:
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    for suffix in range(1000):
+        candidate = root / f"{stamp}-{label}" if suffix == 0 else root / f"{stamp}-{label}-{suffix}"
+        try:
+            candidate.mkdir(parents=True, exist_ok=False)
+            return candidate
+        except FileExistsError:
+            continue
+    raise RuntimeError(f"cannot create a run folder under {root}")
+
+
+@dataclass
+class RunContext:
+    """Handle a stage uses for its run folder and for everything it logs."""
+
+    stage: str
+    config: RootConfig
+    run_dir: Path
+    device: str
+    console: Console
+    tracker: Tracker
+    overrides: list[str] = field(default_factory=list)
+
+    @property
+    def mlflow_run_id(self) -> str | None:
+        """The MLflow run id, None when the store could not be reached."""
+        return self.tracker.run_id
+
+    def log_metrics(self, metrics: Mapping[str, float], step: int | None = None) -> None:
+        """Log one step's metrics in one call."""
+        self.tracker.log_metrics(metrics, step)
+
+    def log_params(self, params: Mapping[str, Any]) -> None:
+        """Log parameters."""
+        self.tracker.log_params(params)
+
+    def set_tags(self, tags: Mapping[str, str]) -> None:
+        """Set run tags."""
+        self.tracker.set_tags(tags)
+
+    def log_artifact(self, path: Path, artifact_path: str | None = None) -> None:
+        """Log a file or folder that is already in the run folder."""
+        self.tracker.log_artifact(Path(path), artifact_path)
+
+
+def _write_status(run_dir: Path, status: str, error: str | None = None) -> None:
+    payload = {"status": status, "error": error, "finished_at": time.strftime("%Y-%m-%dT%H:%M:%S")}
+    (run_dir / "status.json").write_text(json.dumps(payload, indent=2))
+
+
+@contextmanager
+def run_context(
+    config: RootConfig,
+    stage: str,
+    overrides: list[str] | tuple[str, ...] = (),
+    *,
+    argv: list[str] | None = None,
+    parent_run_id: str | None = None,
+    run_dir: Path | None = None,
+    console: Console | None = None,
+) -> Iterator[RunContext]:
+    """Run a stage: seed, create the run folder, open the MLflow run, close it with the right status."""
+    device = resolve_device(config.device)
+    seed_everything(config.seed)
+    label = config.run_name or run_label(stage, list(overrides))
+    output_dir = Path(config.output_dir)
+    if run_dir is None:
+        run_dir = _new_run_dir(output_dir / stage, label)
+    run_dir.mkdir(parents=True, exist_ok=True)
+
+    structured = OmegaConf.structured(config)
+    (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(structured))
+    (run_dir / "overrides.txt").write_text("\n".join(overrides) + ("\n" if overrides else ""))
+    origin = provenance(argv)
+    (run_dir / "provenance.json").write_text(json.dumps(origin, indent=2))
+
+    tracker = Tracker(resolve_uri(config.tracking, output_dir), output_dir)
+    if config.tracking.enabled:
+        tags = {
+            "stage": stage,
+            "overrides": " ".join(overrides),
+            "command": str(origin["command"]),
+            "git_commit": str(origin["git_commit"]),
+            "git_dirty": str(origin["git_dirty"]),
+            "run_dir": str(run_dir.resolve()),
+        }
+        tracker.start(config.tracking.experiment, label, tags, parent_run_id)
+        tracker.log_params(flatten(OmegaConf.to_container(structured, resolve=True)))
+        tracker.set_tags({f"version.{k}": v for k, v in origin["versions"].items()})
+        tracker.log_artifact(run_dir / "config.yaml", None)
+        tracker.log_artifact(run_dir / "provenance.json", None)
+
+    ctx = RunContext(
+        stage=stage,
+        config=config,
+        run_dir=run_dir,
+        device=device,
+        console=console or Console(stderr=True),
+        tracker=tracker,
+        overrides=list(overrides),
+    )
+    try:
+        yield ctx
+    except KeyboardInterrupt:
+        _write_status(run_dir, "KILLED", "interrupted")
+        tracker.end("KILLED")
+        raise
+    except BaseException as error:
+        _write_status(run_dir, "FAILED", f"{type(error).__name__}: {error}")
+        tracker.end("FAILED")
+        raise
+    _write_status(run_dir, "FINISHED")
+    tracker.end("FINISHED")
+    if config.tracking.enabled and tracker.error is not None:
+        raise TrackingError(
+            f"results are in {run_dir}, but the MLflow store at {tracker.uri} failed ({tracker.error})",
+            fix="start the tracking server or point tracking.uri / MLFLOW_TRACKING_URI at a reachable store",
+        )

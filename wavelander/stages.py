@@ -1,0 +1,88 @@
+"""The stage registry: every command of the CLI is one entry here, run inside one run context.
+
+Entries are "module:function" strings imported on use, so that `wavelander --help` loads neither torch nor
+MuJoCo. A stage is `function(config, ctx, **options)`.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from wavelander.config.root import RootConfig
+from wavelander.errors import WavelanderError
+
+STAGES: dict[str, str] = {
+    "train": "wavelander.training.stage:train",
+    "evaluate": "wavelander.evaluation.stage:evaluate",
+    "export": "wavelander.training.export:export_stage",
+    "ablate": "wavelander.ablation.stage:ablate",
+    "reproduce": "wavelander.reproduce:reproduce",
+    "waves": "wavelander.waves_report:waves_stage",
+}
+"""Stage name -> "module:function"."""
+
+
+def resolve(name: str) -> Callable[..., Any]:
+    """The stage function; a stage whose module is not built yet is a clear error, not a stub."""
+    if name not in STAGES:
+        raise WavelanderError(f"unknown stage '{name}'", fix=f"use one of: {', '.join(STAGES)}")
+    module_name, _, function = STAGES[name].partition(":")
+    try:
+        module = importlib.import_module(module_name)
+    except ModuleNotFoundError as error:
+        if error.name and module_name.startswith(error.name):
+            raise WavelanderError(
+                f"the '{name}' stage is not built yet in this version of wavelander",
+                fix="see the README for the stages available now",
+            ) from None
+        raise
+    return getattr(module, function)
+
+
+def run_stage(
+    name: str,
+    config: RootConfig,
+    overrides: list[str] | tuple[str, ...] = (),
+    *,
+    argv: list[str] | None = None,
+    parent_run_id: str | None = None,
+    run_dir: Path | None = None,
+    **options: Any,
+) -> Path:
+    """Run one stage in a fresh run context and return its run folder."""
+    from wavelander.run_context import run_context
+
+    function = resolve(name)
+    with run_context(config, name, overrides, argv=argv, parent_run_id=parent_run_id, run_dir=run_dir) as ctx:
+        function(config, ctx, **options)
+    return ctx.run_dir
+
+
+def stage_overrides(name: str, overrides: list[str]) -> list[str]:
+    """Stage-specific defaults placed before the user's overrides (which still win).
+
+    train composes the training wave distribution unless a wave is given, and the CPU PPO preset on a machine
+    without CUDA unless a ppo preset is given.
+    """
+    given = {o.split("=", 1)[0] for o in overrides if "=" in o}
+    defaults: list[str] = []
+    if name == "train":
+        if "wave" not in given:
+            defaults.append("wave=train")
+        if "ppo" not in given:
+            device = next((o.split("=", 1)[1] for o in overrides if o.startswith("device=")), "auto")
+            defaults.append("ppo=paper" if _has_cuda(device) else "ppo=cpu")
+    return defaults + list(overrides)
+
+
+def _has_cuda(device: str) -> bool:
+    if device.startswith("cuda"):
+        return True
+    if device != "auto":
+        return False
+    import torch
+
+    return torch.cuda.is_available()

@@ -1,0 +1,89 @@
+"""`wavelander waves`: what a wave preset really produces, as statistics and a figure, before trusting a result."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+from rich.table import Table
+
+from wavelander.config.root import RootConfig
+from wavelander.run_context import RunContext
+from wavelander.wave import WaveTrajectory, episode_rngs, rollout, sample_episode_params
+
+CALM_TILT = 0.10
+"""Tilt (rad) at or below which the pad counts as calm: the paper's touchdown success threshold."""
+
+
+def wave_statistics(trajectory: WaveTrajectory) -> dict[str, float]:
+    """Realised statistics over all realisations and time steps of a trajectory batch."""
+    roll, pitch, heave = trajectory.pose[..., 1], trajectory.pose[..., 2], trajectory.pose[..., 0]
+    tilt = np.sqrt(roll**2 + pitch**2)
+    return {
+        "roll_max_deg": float(np.degrees(np.abs(roll).max())),
+        "pitch_max_deg": float(np.degrees(np.abs(pitch).max())),
+        "tilt_max_deg": float(np.degrees(tilt.max())),
+        "tilt_p50_deg": float(np.degrees(np.percentile(tilt, 50))),
+        "tilt_p95_deg": float(np.degrees(np.percentile(tilt, 95))),
+        "calm_fraction": float((tilt <= CALM_TILT).mean()),
+        "heave_min_m": float(heave.min()),
+        "heave_max_m": float(heave.max()),
+    }
+
+
+def sample_trajectories(config: RootConfig, seeds: int, duration_s: float) -> WaveTrajectory:
+    """Seeds 0..N-1 of the composed wave preset, with the same per-episode streams as the evaluation."""
+    rngs = episode_rngs(config.seed, range(seeds))
+    params = sample_episode_params(config.wave, rngs)
+    return rollout(params, rngs, math.ceil(duration_s / config.wave.dt))
+
+
+def plot_trajectories(trajectory: WaveTrajectory, title: str, path: str, shown: int = 4) -> None:
+    """Heave, roll, pitch and tilt over time of the first few realisations, calm band shaded on the tilt."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    time = np.arange(trajectory.pose.shape[1]) * trajectory.dt
+    tilt = np.sqrt(trajectory.pose[..., 1] ** 2 + trajectory.pose[..., 2] ** 2)
+    series = [
+        ("heave (m)", trajectory.pose[..., 0]),
+        ("roll (deg)", np.degrees(trajectory.pose[..., 1])),
+        ("pitch (deg)", np.degrees(trajectory.pose[..., 2])),
+        ("tilt (deg)", np.degrees(tilt)),
+    ]
+    figure, axes = plt.subplots(4, 1, figsize=(9, 8), sharex=True)
+    for axis, (label, values) in zip(axes, series, strict=True):
+        for i in range(min(shown, values.shape[0])):
+            axis.plot(time, values[i], linewidth=0.8, label=f"seed {i}")
+        axis.set_ylabel(label)
+        axis.grid(alpha=0.3)
+    axes[3].axhspan(0.0, math.degrees(CALM_TILT), color="teal", alpha=0.15, label="tilt <= 0.10 rad")
+    axes[0].legend(loc="upper right", fontsize=7, ncol=min(shown, 4) + 1)
+    axes[3].set_xlabel("time (s)")
+    figure.suptitle(title)
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+
+
+def waves_stage(config: RootConfig, ctx: RunContext, seeds: int, duration_s: float = 30.0) -> None:
+    """Sample N realisations, print and save their statistics, and plot them."""
+    trajectory = sample_trajectories(config, seeds, duration_s)
+    stats = wave_statistics(trajectory)
+    (ctx.run_dir / "waves.json").write_text(json.dumps({"wave": config.wave.name, "seeds": seeds, **stats}, indent=2))
+    figure = ctx.run_dir / "waves.png"
+    plot_trajectories(trajectory, f"wave={config.wave.name}, {seeds} seeds", str(figure))
+
+    table = Table(title=f"wave={config.wave.name}: {seeds} realisations of {duration_s:g} s")
+    table.add_column("statistic")
+    table.add_column("value", justify="right")
+    for key, value in stats.items():
+        table.add_row(key, f"{value:.3f}")
+    ctx.console.print(table)
+    ctx.console.print(f"figure: {figure}")
+    ctx.log_metrics(stats)
+    ctx.log_artifact(ctx.run_dir / "waves.json")
+    ctx.log_artifact(figure)
