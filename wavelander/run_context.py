@@ -45,8 +45,6 @@ def resolve_device(device: str) -> str:
         return "cuda" if torch.cuda.is_available() else "cpu"
     if device.startswith("cuda") and not torch.cuda.is_available():
         raise ConfigError(f"device={device} but CUDA is not available here", fix="use device=cpu or device=auto")
-    if not re.fullmatch(r"cpu|cuda(:\d+)?", device):
-        raise ConfigError(f"device={device} is not a torch device", fix="use device=auto, cpu, cuda or cuda:N")
     return device
 
 

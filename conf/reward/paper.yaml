@@ -1,4 +1,5 @@
 # Table I of the paper.
+name: paper
 sigma_h: 1.1
 theta_safe: 0.08
 sigma_theta: 0.012

@@ -11,6 +11,9 @@ from wavelander.config.fields import bounded
 class RewardConfig:
     """Parameters of R = R_prog + R_td + R_rate + R_time."""
 
+    name: str = "paper"
+    """Preset label."""
+
     sigma_h: float = bounded(1.1, gt=0.0)
     """Height scale of the height gate g_h = exp(-h / sigma_h), in metres."""
     theta_safe: float = bounded(0.08, ge=0.0)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 
 from wavelander.config.curriculum import CurriculumConfig
@@ -47,3 +48,9 @@ class RootConfig:
     """Evaluation protocol."""
     tracking: TrackingConfig = field(default_factory=TrackingConfig)
     """Experiment tracking."""
+
+    def check(self) -> tuple[list[str], str] | None:
+        """The device must name a torch device."""
+        if not re.fullmatch(r"auto|cpu|cuda(:\d+)?", self.device):
+            return ["device"], f"'{self.device}' is not one of auto, cpu, cuda, cuda:N"
+        return None
