@@ -65,3 +65,5 @@ class PPOConfig:
     """Seeded validation episodes per round."""
     torch_threads: int = bounded(0, ge=0)
     """torch intra-op threads on the CPU (0 = torch's default)."""
+    torch_compile_mode: str | None = None
+    """torch.compile mode of actor and critic handed to rsl-rl ('default' or None for eager)."""

@@ -1,0 +1,1 @@
+"""Training: the batched landing env, the paper's reward, rsl-rl PPO with a GRU actor-critic, export."""

@@ -1,0 +1,96 @@
+"""Checkpoints on disk: atomic writes, safe loading, and finding the one a run folder or MLflow run id means.
+
+A checkpoint is rsl-rl's dict (actor, critic and optimiser state, "iter") with "infos" holding wavelander's
+training state (curriculum, best validation, network architecture) as plain values, so that every checkpoint
+loads with torch.load(weights_only=True): loading one never runs code from the file.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+from typing import Any
+
+import torch
+
+from wavelander.config.root import RootConfig
+from wavelander.errors import CheckpointError
+
+CHECKPOINT_DIR = "checkpoints"
+"""Folder of a training run that holds its checkpoints."""
+BEST = "best.pt"
+"""File name of the checkpoint with the best validation success."""
+_PERIODIC = re.compile(r"model_(\d+)\.pt$")
+
+
+def save_atomic(payload: dict[str, Any], path: str | Path) -> None:
+    """Write to a temporary file beside path, then rename: an interrupted write never leaves a broken file."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    torch.save(payload, tmp)
+    os.replace(tmp, path)
+
+
+def load_checkpoint(path: str | Path, map_location: str = "cpu") -> dict[str, Any]:
+    """Load a checkpoint with weights_only=True; a missing, corrupt or foreign file is a one-line CheckpointError."""
+    path = Path(path)
+    if not path.is_file():
+        raise CheckpointError(f"checkpoint {path} does not exist", fix="give a run folder or a checkpoint file")
+    try:
+        payload = torch.load(path, map_location=map_location, weights_only=True)
+    except Exception as error:
+        raise CheckpointError(
+            f"checkpoint {path} cannot be read ({type(error).__name__}); it is corrupt or not a wavelander checkpoint",
+            fix="use another checkpoint of the run, e.g. an earlier model_<iteration>.pt",
+        ) from None
+    missing = [key for key in ("actor_state_dict", "critic_state_dict", "iter", "infos") if key not in payload]
+    if not isinstance(payload, dict) or missing:
+        raise CheckpointError(f"{path} is not a wavelander training checkpoint", fix="give a file written by train")
+    return payload
+
+
+def periodic_checkpoints(run_dir: Path) -> list[Path]:
+    """model_<iteration>.pt files of a run, oldest first."""
+    folder = run_dir / CHECKPOINT_DIR
+    found = [(int(m.group(1)), p) for p in folder.glob("model_*.pt") if (m := _PERIODIC.search(p.name))]
+    return [p for _, p in sorted(found)]
+
+
+def _run_dir_of(source: str, config: RootConfig) -> Path:
+    """A run folder, given as a path or as the MLflow run id whose run_dir tag points at it."""
+    path = Path(source)
+    if path.is_dir():
+        return path
+    from mlflow.tracking import MlflowClient
+
+    from wavelander.tracking import resolve_uri
+
+    try:
+        run = MlflowClient(tracking_uri=resolve_uri(config.tracking, config.output_dir)).get_run(source)
+        return Path(run.data.tags["run_dir"])
+    except Exception:
+        raise CheckpointError(
+            f"'{source}' is neither a run folder, a checkpoint file nor an MLflow run id of this store",
+            fix="give the training run folder under outputs/train/, a .pt file, or its MLflow run id",
+        ) from None
+
+
+def resolve_checkpoint(source: str, config: RootConfig, prefer_best: bool) -> Path:
+    """The checkpoint that source means: a file as given; for a run, best.pt (prefer_best) or the latest one."""
+    path = Path(source)
+    if path.suffix == ".pt" or path.is_file():
+        if not path.is_file():
+            raise CheckpointError(f"checkpoint {path} does not exist", fix="check the path")
+        return path
+    run_dir = _run_dir_of(source, config)
+    best = run_dir / CHECKPOINT_DIR / BEST
+    periodic = periodic_checkpoints(run_dir)
+    if prefer_best and best.is_file():
+        return best
+    if periodic:
+        return periodic[-1]
+    if best.is_file():
+        return best
+    raise CheckpointError(f"run folder {run_dir} has no checkpoints", fix="train first, or give another run")

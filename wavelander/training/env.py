@@ -1,0 +1,229 @@
+"""Batched torch vertical-landing environment implementing rsl-rl's VecEnv (paper, "Training Setup").
+
+Model, per environment:
+- The pad follows the shared wave model (heave, roll, pitch), parameters resampled every episode; one control
+  step of config.control_dt advances it by control_dt / wave.dt wave steps.
+- The UAV is a prismatic joint in vertical translation with gear altitude z and speed v. Its low-level velocity
+  loop is first order, m_s dv/dt = c (v_ref - v), so tau = m_s / c with the mass scale m_s in
+  [1 - env.mass_range, 1 + env.mass_range] and the damping gain c in [env.damping_min, env.damping_max]. Over a
+  control step v_ref is constant and the loop is integrated exactly (no substeps, no step-size error).
+- v_ref = clip(a, -action_clip, action_clip) of the policy's raw action a, applied after a delay of 0 to
+  env.delay_steps_max control steps drawn per episode; the delay buffer starts at hover (0 m/s).
+- h = z - heave is the gear-to-pad vertical distance (the pad reference is its centre, which the 1-D model sits
+  above), hdot = v - heave rate (the rate over the last wave step, the slope of the piecewise-linear pad motion).
+- Contact when h <= 0 at the end of a control step: the episode terminates there and the touchdown is scored with
+  the tilt and hdot of that step. The time limit env.episode_length_s is reported as a time-out.
+
+Observations: "policy" is [h, hdot, tilt, tilt_rate] from the shared build_observation plus Gaussian noise (the
+actor's input); "critic" is the same observation without noise plus privileged state (pad roll, pitch, heave and
+heave rate, UAV speed, tau, delay, the commands still in the delay buffer), because the value function is not
+deployed and estimates better from the true state.
+
+Randomness: per-episode draws (wave parameters, initial state, delay, mass, damping) come from a NumPy generator,
+per-step draws (OU noise, observation noise) from a torch generator, both seeded from the env's seed, so a seeded
+env replays exactly.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict
+
+import numpy as np
+import torch
+from rsl_rl.env import VecEnv
+from tensordict import TensorDict
+
+from wavelander import wave
+from wavelander.attitude import quat_from_roll_pitch, tilt_from_quat
+from wavelander.config.root import RootConfig
+from wavelander.observation import OBSERVATION_SIZE, build_observation
+from wavelander.training.reward import TERMS, reward_terms
+
+SUCCESS_TILT = 0.10
+"""Touchdown tilt (rad) at or below which a landing is a success (paper, Sec. IV)."""
+
+
+class LandingEnv(VecEnv):
+    """num_envs vertical landings above wave-driven pads, stepped together on one torch device."""
+
+    num_actions = 1
+
+    def __init__(
+        self, config: RootConfig, num_envs: int, device: str = "cpu", seed: int = 0, tilt_scale: float = 1.0
+    ) -> None:
+        self.config = config
+        self.env_cfg = config.env
+        self.cfg = {"env": asdict(config.env), "reward": asdict(config.reward), "wave": asdict(config.wave)}
+        self.num_envs = num_envs
+        self.device = device
+        self.dt = config.control_dt
+        self.wave_steps = max(1, round(config.control_dt / config.wave.dt))
+        self.max_episode_length = max(1, round(config.env.episode_length_s / config.control_dt))
+        self.tilt_scale = tilt_scale
+        self.rng = np.random.default_rng(np.random.SeedSequence([seed, 0]))
+        self.generator = torch.Generator(device=device)
+        self.generator.manual_seed(int(np.random.SeedSequence([seed, 1]).generate_state(1)[0]))
+
+        n = num_envs
+        self.episode_length_buf = torch.zeros(n, dtype=torch.long, device=device)
+        self.z = torch.zeros(n, device=device)
+        self.v = torch.zeros(n, device=device)
+        self.tau = torch.ones(n, device=device)
+        self.mass_scale = torch.ones(n, device=device)
+        self.damping = torch.ones(n, device=device)
+        self.delay = torch.zeros(n, dtype=torch.long, device=device)
+        self.commands = torch.zeros(n, config.env.delay_steps_max + 1, device=device)
+        self.previous_command = torch.zeros(n, device=device)
+        self.heave_rate = torch.zeros(n, device=device)
+        self.previous_tilt = torch.zeros(n, device=device)
+        self.episode_sums = {term: torch.zeros(n, device=device) for term in TERMS}
+        params = wave.sample_params(config.wave, self.rng, n, tilt_scale).to_torch(device)
+        self.wave_params = params
+        self.wave_state = wave.initial_state(params)
+        self._reset(torch.arange(n, device=device))
+        self._obs = self._observe()
+
+    # --- VecEnv --------------------------------------------------------------------------------------------------
+
+    def get_observations(self) -> TensorDict:
+        """Observations of the current step: "policy" (noisy actor input) and "critic" (clean + privileged)."""
+        return self._obs
+
+    def step(self, actions: torch.Tensor) -> tuple[TensorDict, torch.Tensor, torch.Tensor, dict]:
+        """Advance every env one control step; finished envs are reset and return their first observation."""
+        cfg = self.env_cfg
+        command = actions.reshape(self.num_envs).clamp(-cfg.action_clip, cfg.action_clip)
+        self.commands = torch.cat([command[:, None], self.commands[:, :-1]], dim=1)
+        v_ref = self.commands.gather(1, self.delay[:, None]).squeeze(1)
+
+        self._advance_wave()
+        decay = torch.exp(-self.dt / self.tau)
+        self.z = self.z + v_ref * self.dt + (self.v - v_ref) * self.tau * (1.0 - decay)
+        self.v = v_ref + (self.v - v_ref) * decay
+        self.episode_length_buf += 1
+
+        h, hdot, tilt, clean = self._clean_observation()
+        contact = h <= 0.0
+        time_out = (self.episode_length_buf >= self.max_episode_length) & ~contact
+        terms = reward_terms(self.config.reward, h, hdot, tilt, contact, command, self.previous_command)
+        reward = sum(terms.values())
+        for term, value in terms.items():
+            self.episode_sums[term] += value
+        self.previous_command = command
+        self.previous_tilt = tilt
+
+        done = contact | time_out
+        extras = {
+            "time_outs": time_out,
+            "log": self._episode_log(done, contact, tilt, hdot),
+            "outcome": {"contact": contact, "tilt": tilt, "hdot": hdot},
+        }
+        ids = done.nonzero().squeeze(-1)
+        if len(ids) > 0:
+            self._reset(ids)
+        self._obs = self._observe(clean if len(ids) == 0 else None)
+        return self._obs, reward, done.long(), extras
+
+    # --- internals -----------------------------------------------------------------------------------------------
+
+    def _advance_wave(self) -> None:
+        """Step the pads by one control period; keep the heave rate of the last wave step."""
+        for _ in range(self.wave_steps):
+            before = self.wave_state.pose[:, 0]
+            eps = torch.randn(self.num_envs, 3, device=self.device, generator=self.generator)
+            self.wave_state = wave.step(self.wave_params, self.wave_state, eps)
+        self.heave_rate = (self.wave_state.pose[:, 0] - before) / self.wave_params.dt
+
+    def _clean_observation(self) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
+        """h, hdot, tilt and the noise-free observation [B, 4] of the current state."""
+        pose = self.wave_state.pose
+        h = self.z - pose[:, 0]
+        hdot = self.v - self.heave_rate
+        quat = quat_from_roll_pitch(pose[:, 1], pose[:, 2])
+        obs, tilt = build_observation(h, hdot, quat, self.previous_tilt, self.dt)
+        return h, hdot, tilt, obs
+
+    def _observe(self, clean: torch.Tensor | None = None) -> TensorDict:
+        """Actor and critic observations of the current state (clean is reused when no env was reset)."""
+        if clean is None:
+            clean = self._clean_observation()[3]
+        cfg = self.env_cfg
+        scale = torch.tensor(
+            [cfg.obs_noise_height, cfg.obs_noise_height, cfg.obs_noise_attitude, cfg.obs_noise_attitude],
+            device=self.device,
+        )
+        noise = torch.randn(self.num_envs, OBSERVATION_SIZE, device=self.device, generator=self.generator)
+        pose = self.wave_state.pose
+        privileged = torch.cat(
+            [
+                pose,
+                self.heave_rate[:, None],
+                self.v[:, None],
+                self.tau[:, None],
+                self.delay[:, None].float(),
+                self.commands,
+            ],
+            dim=1,
+        )
+        return TensorDict(
+            {"policy": clean + noise * scale, "critic": torch.cat([clean, privileged], dim=1)},
+            batch_size=[self.num_envs],
+            device=self.device,
+        )
+
+    def _episode_log(
+        self, done: torch.Tensor, contact: torch.Tensor, tilt: torch.Tensor, hdot: torch.Tensor
+    ) -> dict[str, torch.Tensor | float]:
+        """Per-term reward sums and outcomes of the episodes that ended this step (for rsl-rl's logger)."""
+        log: dict[str, torch.Tensor | float] = {"Curriculum/tilt_scale": self.tilt_scale}
+        if not bool(done.any()):
+            return log
+        for term in TERMS:
+            log[f"Episode_Reward/{term}"] = self.episode_sums[term][done]
+        log["Episode/touchdown"] = contact[done].float()
+        log["Episode/success"] = (contact & (tilt <= SUCCESS_TILT))[done].float()
+        if bool(contact.any()):
+            log["Episode/touchdown_tilt"] = tilt[contact]
+            log["Episode/touchdown_speed"] = hdot[contact].abs()
+        return log
+
+    def _reset(self, ids: torch.Tensor) -> None:
+        """Start new episodes in envs ids: new pad motion, vehicle parameters, delay and initial state."""
+        cfg = self.env_cfg
+        n = len(ids)
+        rng = self.rng
+        fresh = wave.sample_params(self.config.wave, rng, n, self.tilt_scale)
+        start = wave.initial_state(fresh)
+        heave_rate = (fresh.amplitude[:, 0] * fresh.omega * np.cos(fresh.phase[:, 0])).sum(-1)
+        height = rng.uniform(cfg.init_height_min, cfg.init_height_max, n)
+        speed = rng.uniform(-cfg.init_speed_max, cfg.init_speed_max, n)
+        mass = rng.uniform(1.0 - cfg.mass_range, 1.0 + cfg.mass_range, n)
+        damping = rng.uniform(cfg.damping_min, cfg.damping_max, n)
+        delay = rng.integers(0, cfg.delay_steps_max + 1, n)
+
+        def put(target: torch.Tensor, value: np.ndarray) -> None:
+            target[ids] = torch.as_tensor(value, dtype=target.dtype, device=self.device)
+
+        p, s = self.wave_params, self.wave_state
+        for name in ("amplitude", "omega", "phase", "bound", "ou_sigma"):
+            put(getattr(p, name), getattr(fresh, name))
+        put(s.t, start.t)
+        put(s.noise, start.noise)
+        put(s.pose, start.pose)
+        put(self.heave_rate, heave_rate)
+        put(self.z, start.pose[:, 0] + height)
+        put(self.v, speed)
+        put(self.mass_scale, mass)
+        put(self.damping, damping)
+        put(self.tau, mass / damping)
+        put(self.delay, delay)
+        self.commands[ids] = 0.0
+        self.previous_command[ids] = 0.0
+        self.episode_length_buf[ids] = 0
+        for term in TERMS:
+            self.episode_sums[term][ids] = 0.0
+        put(self.previous_tilt, tilt_from_quat(quat_from_roll_pitch(start.pose[:, 1], start.pose[:, 2])))
+
+    def set_tilt_scale(self, tilt_scale: float) -> None:
+        """Curriculum hook: episodes that start from now on draw pad tilt bounds scaled by tilt_scale."""
+        self.tilt_scale = float(tilt_scale)

@@ -1,0 +1,150 @@
+"""Export the trained actor: exported/policy.pt (TorchScript), exported/policy.onnx and exported/policy.json.
+
+Both files compute forward(obs [B, 4], hidden [L, B, H]) -> (raw mean action [B, 1], new hidden [L, B, H]) with
+the observation normaliser baked in and any batch size; hidden is zeros at an episode's start and the consumer
+clips the action to +-action_clip. rsl-rl's own JIT export keeps the hidden state inside the module at batch
+size 1, so this module makes it explicit instead; validation runs the same module, so what is validated is what
+is exported.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import warnings
+from pathlib import Path
+from typing import Any
+
+import torch
+from rsl_rl.models import RNNModel
+from tensordict import TensorDict
+from torch import nn
+
+from wavelander.config.root import RootConfig
+from wavelander.errors import CheckpointError
+from wavelander.observation import OBSERVATION_NAMES, OBSERVATION_SIZE, OBSERVATION_UNITS
+from wavelander.provenance import git_state
+from wavelander.training.checkpoint import load_checkpoint, resolve_checkpoint
+
+
+class InferencePolicy(nn.Module):
+    """The deterministic actor with an explicit GRU state: normaliser -> GRU -> MLP -> mean action."""
+
+    def __init__(self, actor: RNNModel) -> None:
+        super().__init__()
+        self.normalizer = copy.deepcopy(actor.obs_normalizer).cpu()
+        self.rnn = copy.deepcopy(actor.rnn.rnn).cpu()
+        self.mlp = copy.deepcopy(actor.mlp).cpu()
+        self.output = actor.distribution.as_deterministic_output_module()
+        self.eval()
+
+    def forward(self, obs: torch.Tensor, hidden: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """One control step of B episodes."""
+        latent, hidden_out = self.rnn(self.normalizer(obs).unsqueeze(0), hidden)
+        return self.output(self.mlp(latent.squeeze(0))), hidden_out
+
+    def initial_hidden(self, batch: int, device: str | torch.device = "cpu") -> torch.Tensor:
+        """Zero GRU state for B new episodes."""
+        return torch.zeros(self.rnn.num_layers, batch, self.rnn.hidden_size, device=device)
+
+
+def architecture(config: RootConfig) -> dict[str, Any]:
+    """The actor's shape, stored in checkpoints so that export needs nothing but the checkpoint."""
+    ppo = config.ppo
+    return {
+        "hidden_dims": list(ppo.actor_hidden_dims),
+        "activation": ppo.activation,
+        "obs_normalization": ppo.obs_normalization,
+        "rnn_type": "gru",
+        "rnn_hidden_dim": ppo.rnn_hidden_dim,
+        "rnn_num_layers": ppo.rnn_num_layers,
+        "init_std": ppo.init_noise_std,
+    }
+
+
+def actor_kwargs(arch: dict[str, Any]) -> dict[str, Any]:
+    """rsl-rl RNNModel keyword arguments of an architecture dict."""
+    return {
+        "hidden_dims": list(arch["hidden_dims"]),
+        "activation": arch["activation"],
+        "obs_normalization": arch["obs_normalization"],
+        "distribution_cfg": {"class_name": "GaussianDistribution", "init_std": arch["init_std"]},
+        "rnn_type": arch["rnn_type"],
+        "rnn_hidden_dim": arch["rnn_hidden_dim"],
+        "rnn_num_layers": arch["rnn_num_layers"],
+    }
+
+
+def actor_from_checkpoint(payload: dict[str, Any]) -> RNNModel:
+    """Rebuild the actor of a loaded checkpoint."""
+    arch = payload["infos"]["architecture"]
+    obs = TensorDict({"policy": torch.zeros(1, OBSERVATION_SIZE)}, batch_size=[1])
+    actor = RNNModel(obs, {"actor": ["policy"]}, "actor", 1, **actor_kwargs(arch))
+    try:
+        actor.load_state_dict(payload["actor_state_dict"])
+    except RuntimeError as error:
+        raise CheckpointError(
+            f"the checkpoint's actor does not match its stored architecture ({str(error).splitlines()[0]})",
+            fix="export a checkpoint written by this version of wavelander",
+        ) from None
+    return actor
+
+
+def write_exported(policy: InferencePolicy, out_dir: Path, metadata: dict[str, Any]) -> Path:
+    """Write policy.pt, policy.onnx and policy.json into out_dir and return it."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    policy = policy.cpu().eval()
+    torch.jit.script(policy).save(str(out_dir / "policy.pt"))
+    obs = torch.zeros(2, OBSERVATION_SIZE)
+    hidden = policy.initial_hidden(2)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        torch.onnx.export(
+            policy,
+            (obs, hidden),
+            str(out_dir / "policy.onnx"),
+            input_names=["obs", "h_in"],
+            output_names=["action", "h_out"],
+            dynamic_axes={"obs": {0: "batch"}, "h_in": {1: "batch"}, "action": {0: "batch"}, "h_out": {1: "batch"}},
+            opset_version=18,
+            dynamo=False,
+        )
+    (out_dir / "policy.json").write_text(json.dumps(metadata, indent=2))
+    return out_dir
+
+
+def policy_metadata(config: RootConfig, payload: dict[str, Any], checkpoint: Path, source_run: str) -> dict:
+    """The policy.json contract read by evaluation and deployment."""
+    arch = payload["infos"]["architecture"]
+    return {
+        "observation": list(OBSERVATION_NAMES),
+        "units": list(OBSERVATION_UNITS),
+        "action_clip": payload["infos"].get("action_clip", config.env.action_clip),
+        "control_dt": payload["infos"].get("control_dt", config.control_dt),
+        "rnn_type": arch["rnn_type"],
+        "rnn_hidden_dim": arch["rnn_hidden_dim"],
+        "rnn_num_layers": arch["rnn_num_layers"],
+        "obs_size": OBSERVATION_SIZE,
+        "source_run": source_run,
+        "git_commit": git_state()[0],
+        "checkpoint": str(checkpoint.resolve()),
+        "iteration": int(payload["iter"]),
+        "validation_success": payload["infos"].get("validation_success"),
+    }
+
+
+def export_checkpoint(config: RootConfig, checkpoint: Path, out_dir: Path) -> Path:
+    """Export one checkpoint file into out_dir."""
+    payload = load_checkpoint(checkpoint)
+    source_run = str(checkpoint.resolve().parent.parent)
+    policy = InferencePolicy(actor_from_checkpoint(payload))
+    return write_exported(policy, out_dir, policy_metadata(config, payload, checkpoint, source_run))
+
+
+def export_stage(config: RootConfig, ctx: Any, source: str) -> None:
+    """`wavelander export <run or checkpoint>`: a run's best checkpoint (else its latest) to ctx.run_dir/exported."""
+    checkpoint = resolve_checkpoint(source, config, prefer_best=True)
+    out_dir = export_checkpoint(config, checkpoint, ctx.run_dir / "exported")
+    ctx.set_tags({"export.checkpoint": str(checkpoint.resolve())})
+    ctx.log_artifact(out_dir, "exported")
+    ctx.console.print(f"exported {checkpoint} -> {out_dir}")

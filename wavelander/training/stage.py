@@ -1,0 +1,208 @@
+"""`wavelander train`: rsl-rl PPO with a GRU actor-critic on the batched landing env, validation, export.
+
+Run folder layout: checkpoints/model_<it>.pt (every ppo.save_interval iterations and at the end),
+checkpoints/best.pt (best validation success so far), validation.json (every round), exported/ (the best
+checkpoint, or the last one when no round ran), rsl_rl.json and model.txt (what rsl-rl built).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import shutil
+import time
+from typing import Any
+
+import torch
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+from wavelander.config.root import RootConfig
+from wavelander.run_context import RunContext
+from wavelander.training import writer
+from wavelander.training.checkpoint import BEST, CHECKPOINT_DIR, load_checkpoint, resolve_checkpoint
+from wavelander.training.curriculum import TiltCurriculum
+from wavelander.training.env import LandingEnv
+from wavelander.training.export import InferencePolicy, actor_kwargs, architecture, export_checkpoint
+from wavelander.training.runner import WavelanderRunner
+from wavelander.training.validation import constant_descent, run_validation
+
+
+def runner_config(config: RootConfig) -> dict[str, Any]:
+    """rsl-rl's train_cfg from the ppo group: PPO, GRU actor and critic, the MLflow writer."""
+    ppo = config.ppo
+    arch = architecture(config)
+    critic = {**actor_kwargs(arch), "hidden_dims": list(ppo.critic_hidden_dims), "distribution_cfg": None}
+    return {
+        "num_steps_per_env": ppo.num_steps_per_env,
+        "save_interval": ppo.save_interval,
+        "obs_groups": {"actor": ["policy"], "critic": ["critic"]},
+        "run_name": config.run_name,
+        "logger": {"class_name": "wavelander.training.writer:MlflowLogWriter"},
+        "torch_compile_mode": ppo.torch_compile_mode,
+        "algorithm": {
+            "class_name": "PPO",
+            "num_learning_epochs": ppo.num_learning_epochs,
+            "num_mini_batches": ppo.num_mini_batches,
+            "clip_param": ppo.clip_param,
+            "gamma": ppo.gamma,
+            "lam": ppo.lam,
+            "value_loss_coef": ppo.value_loss_coef,
+            "entropy_coef": ppo.entropy_coef,
+            "learning_rate": ppo.learning_rate,
+            "max_grad_norm": ppo.max_grad_norm,
+            "use_clipped_value_loss": ppo.use_clipped_value_loss,
+            "schedule": ppo.schedule,
+            "desired_kl": ppo.desired_kl,
+        },
+        "actor": {"class_name": "RNNModel", **actor_kwargs(arch)},
+        "critic": {"class_name": "RNNModel", **critic},
+    }
+
+
+class Trainer:
+    """The per-iteration work around rsl-rl's loop: curriculum, validation, best checkpoint, progress."""
+
+    def __init__(self, config: RootConfig, ctx: RunContext, progress: Progress) -> None:
+        self.config = config
+        self.ctx = ctx
+        self.progress = progress
+        self.task = progress.add_task("train", total=config.ppo.max_iterations, reward=float("nan"), val="-", sps=0)
+        self.curriculum = TiltCurriculum(config.curriculum, config.ppo.max_iterations)
+        self.checkpoint_dir = ctx.run_dir / CHECKPOINT_DIR
+        self.best_success = -1.0
+        self.best_iteration = -1
+        self.last_validation: dict[str, float] | None = None
+        self.history: list[dict[str, float]] = []
+        self.started = time.monotonic()
+        self.env = LandingEnv(config, config.ppo.num_envs, ctx.device, seed=config.seed, tilt_scale=1.0)
+        self.env.set_tilt_scale(self.curriculum.scale)
+        sink = _Sink()
+        with contextlib.redirect_stdout(sink):
+            self.runner = WavelanderRunner(
+                self.env, runner_config(config), str(self.checkpoint_dir), ctx.device, self.on_iteration, self.state
+            )
+        (ctx.run_dir / "model.txt").write_text(sink.text)
+
+    def state(self) -> dict[str, Any]:
+        """Training state stored in every checkpoint (plain values: weights_only loading)."""
+        return {
+            "curriculum": self.curriculum.state_dict(),
+            "best_success": self.best_success,
+            "best_iteration": self.best_iteration,
+            "validation_success": None if self.last_validation is None else self.last_validation["success"],
+            "architecture": architecture(self.config),
+            "action_clip": self.config.env.action_clip,
+            "control_dt": self.config.control_dt,
+        }
+
+    def resume(self, source: str) -> int:
+        """Restore from the latest checkpoint of a run; returns the first iteration still to do."""
+        checkpoint = resolve_checkpoint(source, self.config, prefer_best=False)
+        infos = self.runner.load(str(checkpoint))
+        self.curriculum.load_state_dict(infos["curriculum"])
+        self.best_success = float(infos["best_success"])
+        self.best_iteration = int(infos["best_iteration"])
+        best = checkpoint.parent / BEST
+        if best.is_file() and best.resolve() != (self.checkpoint_dir / BEST).resolve():
+            self.checkpoint_dir.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(best, self.checkpoint_dir / BEST)
+        self.ctx.set_tags({"resumed_from": str(checkpoint.resolve())})
+        start = self.runner.current_learning_iteration + 1
+        self.runner.current_learning_iteration = start
+        return start
+
+    def validate(self, iteration: int) -> dict[str, float]:
+        """One deterministic round with the current actor; keeps best.pt when success improves."""
+        policy = InferencePolicy(self.runner.alg.get_policy()).to(self.ctx.device)
+        metrics = run_validation(policy, self.config, self.config.ppo.validation_episodes, self.ctx.device)
+        self.last_validation = metrics
+        if metrics["success"] > self.best_success:
+            self.best_success, self.best_iteration = metrics["success"], iteration
+            self.runner.save(str(self.checkpoint_dir / BEST))
+        entry = {"iteration": iteration, "wall_time_s": time.monotonic() - self.started, **metrics}
+        self.history.append(entry)
+        (self.ctx.run_dir / "validation.json").write_text(json.dumps(self.history, indent=2))
+        return metrics
+
+    def on_iteration(self, summary: dict[str, Any]) -> None:
+        """After each PPO update: validate when due, widen the tilt, report."""
+        it, total = summary["iteration"], summary["total"]
+        due = (it + 1) % self.config.ppo.validation_interval == 0 or it == total - 1
+        write = self.runner.logger.writer
+        if due:
+            for key, value in self.validate(it).items():
+                write.add_scalar(f"Validation/{key}", value, it)
+            write.add_scalar("Validation/best_success", self.best_success, it)
+        self.env.set_tilt_scale(self.curriculum.advance(it + 1))
+        val = "-" if self.last_validation is None else f"{self.last_validation['success']:.2f}"
+        self.progress.update(
+            self.task, completed=it + 1, reward=summary["reward"], val=val, sps=int(summary["steps_per_s"])
+        )
+
+    def baseline(self) -> float:
+        """Constant descent at the action clip in the validation episodes: what timing must beat."""
+        speed = self.config.env.action_clip
+        episodes = self.config.ppo.validation_episodes
+        success = run_validation(constant_descent(speed), self.config, episodes, self.ctx.device)["success"]
+        self.ctx.log_metrics({"Validation/constant_descent_success": success}, step=0)
+        return success
+
+
+class _Sink:
+    """A stdout replacement that keeps what rsl-rl prints while building its models."""
+
+    def __init__(self) -> None:
+        self.text = ""
+
+    def write(self, text: str) -> int:
+        self.text += text
+        return len(text)
+
+    def flush(self) -> None:
+        """Nothing buffered."""
+
+
+def _progress(ctx: RunContext) -> Progress:
+    return Progress(
+        TextColumn("[bold]train"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("reward {task.fields[reward]:.1f}"),
+        TextColumn("val success {task.fields[val]}"),
+        TextColumn("{task.fields[sps]} steps/s"),
+        TimeRemainingColumn(),
+        console=ctx.console,
+    )
+
+
+def train(config: RootConfig, ctx: RunContext) -> None:
+    """Train, validate every ppo.validation_interval iterations, export the best checkpoint."""
+    if config.ppo.torch_threads > 0:
+        torch.set_num_threads(config.ppo.torch_threads)
+    with writer.bound(ctx), _progress(ctx) as progress:
+        trainer = Trainer(config, ctx, progress)
+        start = trainer.resume(config.resume) if config.resume else 0
+        progress.update(trainer.task, completed=start)
+        baseline = trainer.baseline()
+        remaining = config.ppo.max_iterations - start
+        if remaining > 0:
+            trainer.runner.learn(remaining)
+    best = ctx.run_dir / CHECKPOINT_DIR / BEST
+    final = best if best.is_file() else resolve_checkpoint(str(ctx.run_dir), config, prefer_best=False)
+    exported = export_checkpoint(config, final, ctx.run_dir / "exported")
+    ctx.log_artifact(exported, "exported")
+    summary = {
+        "best_success": trainer.best_success,
+        "best_iteration": trainer.best_iteration,
+        "constant_descent_success": baseline,
+        "iterations": config.ppo.max_iterations,
+        "wall_time_s": time.monotonic() - trainer.started,
+        "exported_from": str(final),
+        "exported_iteration": int(load_checkpoint(final)["iter"]),
+    }
+    (ctx.run_dir / "training_summary.json").write_text(json.dumps(summary, indent=2))
+    ctx.log_metrics({"Summary/best_success": trainer.best_success, "Summary/wall_time_s": summary["wall_time_s"]})
+    ctx.console.print(
+        f"best validation success {trainer.best_success:.3f} at iteration {trainer.best_iteration} "
+        f"(constant descent {baseline:.3f}); exported to {exported}"
+    )

@@ -1,0 +1,64 @@
+"""Deterministic validation: a fixed set of seeded episodes under the full, randomised training tilt.
+
+Every round replays the same episodes (same seed, same pad motion, same noise) with the deterministic policy, so
+that rounds differ only by the policy; one episode per env, scored at its first touchdown or time-out.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import torch
+
+from wavelander.config.root import RootConfig
+from wavelander.training.env import SUCCESS_TILT, LandingEnv
+from wavelander.training.export import InferencePolicy
+
+VALIDATION_SEED_OFFSET = 7919
+"""Validation episodes are seeded with config.seed + this, so that they never coincide with training's."""
+
+Policy = Callable[[torch.Tensor, torch.Tensor | None], tuple[torch.Tensor, torch.Tensor | None]]
+"""(obs [B, 4], hidden) -> (raw action [B, 1], hidden): the exported module's signature."""
+
+
+def constant_descent(speed: float) -> Policy:
+    """The paper's baseline: a fixed descent command, whatever the pad does."""
+
+    def policy(obs: torch.Tensor, hidden: torch.Tensor | None) -> tuple[torch.Tensor, torch.Tensor | None]:
+        return torch.full((obs.shape[0], 1), -speed, device=obs.device), hidden
+
+    return policy
+
+
+@torch.inference_mode()
+def run_validation(policy: Policy, config: RootConfig, episodes: int, device: str = "cpu") -> dict[str, float]:
+    """Success rate (touchdown with tilt <= 0.10 rad) and touchdown statistics of the validation episodes."""
+    env = LandingEnv(config, episodes, device, seed=config.seed + VALIDATION_SEED_OFFSET, tilt_scale=1.0)
+    hidden = policy.initial_hidden(episodes, device) if isinstance(policy, InferencePolicy) else None
+    active = torch.ones(episodes, dtype=torch.bool, device=device)
+    landed = torch.zeros(episodes, dtype=torch.bool, device=device)
+    tilt = torch.zeros(episodes, device=device)
+    speed = torch.zeros(episodes, device=device)
+    steps = torch.zeros(episodes, device=device)
+    for _ in range(env.max_episode_length):
+        action, hidden = policy(env.get_observations()["policy"], hidden)
+        _, _, done, extras = env.step(action)
+        outcome = extras["outcome"]
+        ending = active & done.bool()
+        touch = ending & outcome["contact"]
+        landed |= touch
+        tilt = torch.where(touch, outcome["tilt"], tilt)
+        speed = torch.where(touch, outcome["hdot"].abs(), speed)
+        steps += active.float()
+        active &= ~ending
+        if not bool(active.any()):
+            break
+    success = landed & (tilt <= SUCCESS_TILT)
+    count = max(int(landed.sum()), 1)
+    return {
+        "success": float(success.float().mean()),
+        "touchdown": float(landed.float().mean()),
+        "touchdown_tilt": float(tilt[landed].sum()) / count,
+        "touchdown_speed": float(speed[landed].sum()) / count,
+        "episode_time": float(steps.mean()) * config.control_dt,
+    }
