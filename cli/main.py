@@ -124,9 +124,36 @@ def export(
 
 
 @app.command()
-def ablate(overrides: Overrides = None, dry_run: DryRun = False) -> None:
-    """Sweep config values (Hydra syntax: a=1,2 b=range(3)); train and evaluate each cell."""
-    _dispatch("ablate", overrides or [], dry_run)
+def ablate(
+    overrides: Overrides = None,
+    seeds: Annotated[int | None, typer.Option(min=1, help="Paired evaluation seeds per cell.")] = None,
+    train_seeds: Annotated[int | None, typer.Option(min=1, help="Training seeds per cell.")] = None,
+    launcher: Annotated[str | None, typer.Option(help="basic, joblib, submitit_local or submitit_slurm.")] = None,
+    n_jobs: Annotated[int | None, typer.Option(min=1, help="Parallel cells for the joblib launcher.")] = None,
+    yes: Annotated[bool, typer.Option("--yes", help="Run a sweep larger than ablation.max_cells.")] = False,
+    dry_run: Annotated[bool, typer.Option("--dry-run", help="List the cells and what each runs, then exit.")] = False,
+) -> None:
+    """Sweep config values in Hydra syntax (a=1,2 b=range(3) c=glob(*)); train, export and evaluate each cell."""
+
+    def action() -> None:
+        from wavelander.ablation.stage import check_size, describe, sweep_dir
+        from wavelander.ablation.sweep import expand
+        from wavelander.config import compose
+        from wavelander.stages import run_stage
+
+        flags = {"seeds": seeds, "train_seeds": train_seeds, "launcher": launcher, "n_jobs": n_jobs}
+        settings = [f"ablation.{k}={v}" for k, v in flags.items() if v is not None]
+        sweep = expand(settings + (overrides or []))
+        config = compose(list(sweep.fixed))
+        check_size(config, sweep, yes)
+        if dry_run:
+            describe(config, sweep)
+            return
+        folder = sweep_dir(config, sweep)
+        run_stage("ablate", config, list(sweep.fixed), argv=sys.argv, run_dir=folder, sweep=sweep)
+        typer.echo(f"sweep folder: {folder}")
+
+    _guarded(action)
 
 
 @app.command()

@@ -5,6 +5,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 
+from wavelander.config.ablation import AblationConfig
 from wavelander.config.curriculum import CurriculumConfig
 from wavelander.config.env import EnvConfig
 from wavelander.config.evaluation import EvalConfig
@@ -48,6 +49,8 @@ class RootConfig:
     """Evaluation protocol."""
     tracking: TrackingConfig = field(default_factory=TrackingConfig)
     """Experiment tracking."""
+    ablation: AblationConfig = field(default_factory=AblationConfig)
+    """Ablation sweep settings."""
 
     def check(self) -> tuple[list[str], str] | None:
         """The device must name a torch device."""

@@ -1,0 +1,1 @@
+"""Ablation sweeps: Hydra-syntax expansion into cells, per-cell train/export/evaluate, comparison report."""

@@ -1,0 +1,94 @@
+"""One ablation cell: train (per training seed), export, evaluate on the sweep's paired seeds, record the result.
+
+A cell runs in its own run context, a child of the sweep's MLflow run, and its training and evaluation runs are
+children of the cell's. Whatever happens, the cell leaves result.json saying FINISHED or FAILED, so a failed cell
+never aborts the sweep and a re-run knows what to redo.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import traceback
+from pathlib import Path
+from typing import Any
+
+from wavelander.config.compose import compose
+from wavelander.stages import run_stage, stage_overrides
+
+PLAN = "cells.json"
+"""File in the sweep folder that lists the fixed overrides, the cells and the evaluation settings."""
+RESULT = "result.json"
+"""File in each cell folder that records the cell's outcome."""
+
+
+def read_plan(sweep_dir: Path) -> dict[str, Any]:
+    """The sweep plan written by the ablate stage."""
+    return json.loads((sweep_dir / PLAN).read_text())
+
+
+def read_result(cell_dir: Path) -> dict[str, Any] | None:
+    """A cell's recorded outcome, None if it never finished writing one (not run, or interrupted)."""
+    try:
+        return json.loads((cell_dir / RESULT).read_text())
+    except (OSError, json.JSONDecodeError):
+        return None
+
+
+def _eval_overrides(plan: dict[str, Any], policy: Path) -> list[str]:
+    return [
+        f"seed={plan['eval_seed']}",
+        f"eval.seeds={plan['seeds']}",
+        f"eval.vehicles=[{','.join(plan['vehicles'])}]",
+        f"eval.waves=[{','.join(plan['waves'])}]",
+        "eval.strategies=[wavelander]",
+        f"eval.policy={policy}",
+    ]
+
+
+def run_cell(sweep_dir: Path, index: int, parent_run_id: str | None, threads: int | None = None) -> dict[str, Any]:
+    """Run cell `index` of the plan in sweep_dir and write its result.json."""
+    plan = read_plan(sweep_dir)
+    cell = plan["cells"][index]
+    cell_dir = sweep_dir / "cells" / cell["slug"]
+    cell_dir.mkdir(parents=True, exist_ok=True)
+    (cell_dir / RESULT).unlink(missing_ok=True)
+    where = [f"output_dir={cell_dir}", f"tracking.uri={plan['tracking_uri']}"]
+    if threads:
+        import torch
+
+        torch.set_num_threads(threads)
+        where += [f"ppo.torch_threads={threads}", f"eval.threads={threads}"]
+    base = [*plan["fixed"], *cell["overrides"], *where]
+    result: dict[str, Any] = {"index": index, "overrides": cell["overrides"], "runs": []}
+    try:
+        from wavelander.run_context import run_context
+
+        with run_context(
+            compose(base), "ablate-cell", cell["overrides"], parent_run_id=parent_run_id, run_dir=cell_dir
+        ) as ctx:
+            ctx.set_tags({f"cell.{o.split('=', 1)[0]}": o.split("=", 1)[1] for o in cell["overrides"]})
+            for offset in range(plan["train_seeds"]):
+                train_overrides = stage_overrides("train", [*base, f"seed={plan['eval_seed'] + offset}"])
+                train_dir = run_stage(
+                    "train", compose(train_overrides), train_overrides, parent_run_id=ctx.mlflow_run_id
+                )
+                eval_overrides = [*base, *_eval_overrides(plan, train_dir / "exported" / "policy.pt")]
+                eval_dir = run_stage(
+                    "evaluate", compose(eval_overrides), eval_overrides, parent_run_id=ctx.mlflow_run_id
+                )
+                result["runs"].append(
+                    {"train_seed": plan["eval_seed"] + offset, "train_dir": str(train_dir), "eval_dir": str(eval_dir)}
+                )
+        result["status"] = "FINISHED"
+    except BaseException as error:
+        result["status"] = "FAILED"
+        result["error"] = f"{type(error).__name__}: {error}"
+        (cell_dir / "error.txt").write_text(traceback.format_exc())
+        if isinstance(error, KeyboardInterrupt):
+            raise
+    finally:
+        temporary = cell_dir / f"{RESULT}.tmp-{os.getpid()}"
+        temporary.write_text(json.dumps(result, indent=2))
+        os.replace(temporary, cell_dir / RESULT)
+    return result

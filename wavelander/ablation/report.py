@@ -1,0 +1,139 @@
+"""The sweep's answer: success per vehicle x bound with Wilson intervals and a paired test against cell 0."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+from typing import Any
+
+from rich.table import Table
+
+from wavelander.ablation.cell import read_result
+from wavelander.evaluation.metrics import mcnemar_exact, wilson_interval
+from wavelander.run_context import RunContext
+
+
+def _episodes(result: dict[str, Any]) -> dict[tuple[str, str, int, int], tuple[bool, float]]:
+    """(vehicle, wave, train seed, eval seed) -> (success, theta_td) over a finished cell's evaluations."""
+    rows = {}
+    for run in result.get("runs", []):
+        with open(Path(run["eval_dir"]) / "episodes.csv", newline="") as handle:
+            for row in csv.DictReader(handle):
+                if row["strategy"] != "wavelander":
+                    continue
+                key = (row["vehicle"], row["wave"], int(run["train_seed"]), int(row["seed"]))
+                theta = float(row["theta_td"]) if row["theta_td"] not in ("", "nan") else float("nan")
+                rows[key] = (row["success"] in ("1", "True", "true"), theta)
+    return rows
+
+
+def cell_rows(plan: dict[str, Any], sweep_dir: Path) -> list[dict[str, Any]]:
+    """One row per cell: status and, per vehicle x wave, success with interval, mean theta_td and McNemar p."""
+    results = [read_result(sweep_dir / "cells" / c["slug"]) for c in plan["cells"]]
+    episodes = [_episodes(r) if r and r.get("status") == "FINISHED" else {} for r in results]
+    reference = episodes[0] if episodes else {}
+    rows = []
+    for cell, result, eps in zip(plan["cells"], results, episodes, strict=True):
+        row: dict[str, Any] = {
+            "cell": cell["index"],
+            "overrides": " ".join(cell["overrides"]),
+            "status": (result or {}).get("status", "NOT RUN"),
+        }
+        for vehicle in plan["vehicles"]:
+            for wave in plan["waves"]:
+                keys = [k for k in eps if k[0] == vehicle and k[1] == wave]
+                if not keys:
+                    continue
+                wins = sum(eps[k][0] for k in keys)
+                low, high = wilson_interval(wins, len(keys))
+                landed = [eps[k][1] for k in keys if eps[k][1] == eps[k][1]]
+                paired = [k for k in keys if k in reference]
+                only_this = sum(eps[k][0] and not reference[k][0] for k in paired)
+                only_reference = sum(reference[k][0] and not eps[k][0] for k in paired)
+                prefix = f"{vehicle}/{wave}"
+                row[f"{prefix} success"] = wins / len(keys)
+                row[f"{prefix} ci_low"] = low
+                row[f"{prefix} ci_high"] = high
+                row[f"{prefix} mean_theta_td"] = sum(landed) / len(landed) if landed else float("nan")
+                row[f"{prefix} mcnemar_p"] = mcnemar_exact(only_this, only_reference) if paired else float("nan")
+        rows.append(row)
+    return rows
+
+
+def _plot(rows: list[dict[str, Any]], plan: dict[str, Any], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    cells = [f"{r['cell']}: {r['overrides']}" for r in rows]
+    columns = [f"{v}/{w}" for v in plan["vehicles"] for w in plan["waves"]]
+    figure, axis = plt.subplots(figsize=(max(6, 1.6 * len(columns) * max(1, len(rows)) / 2), 4))
+    width = 0.8 / max(1, len(rows))
+    for i, (row, label) in enumerate(zip(rows, cells, strict=True)):
+        xs, ys, errors = [], [], [[], []]
+        for j, column in enumerate(columns):
+            if f"{column} success" in row:
+                xs.append(j + i * width)
+                ys.append(100 * row[f"{column} success"])
+                errors[0].append(100 * (row[f"{column} success"] - row[f"{column} ci_low"]))
+                errors[1].append(100 * (row[f"{column} ci_high"] - row[f"{column} success"]))
+        axis.bar(xs, ys, width=width, yerr=errors, capsize=3, label=label)
+    axis.set_xticks([j + 0.4 - width / 2 for j in range(len(columns))], columns)
+    axis.set_ylabel("success (%), Wilson 95 % interval")
+    axis.set_ylim(0, 100)
+    axis.legend(fontsize=7)
+    axis.grid(axis="y", alpha=0.3)
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+
+
+def write_report(ctx: RunContext, plan: dict[str, Any]) -> list[dict[str, Any]]:
+    """Write ablation.csv, ablation.md and ablation.png to the sweep folder, log them, print a Rich table."""
+    rows = cell_rows(plan, ctx.run_dir)
+    columns = list(dict.fromkeys(k for row in rows for k in row))
+    with open(ctx.run_dir / "ablation.csv", "w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=columns)
+        writer.writeheader()
+        writer.writerows(rows)
+
+    cells = [f"{v}/{w}" for v in plan["vehicles"] for w in plan["waves"]]
+    lines = [
+        f"# Ablation over {', '.join(plan['swept_keys'])}",
+        "",
+        f"Fixed: {' '.join(plan['fixed']) or '(none)'}; {plan['seeds']} paired seeds x {plan['train_seeds']} "
+        "training seed(s) per cell; success = touchdown with theta_td <= 0.10 rad; p = exact McNemar vs cell 0.",
+        "",
+        "| cell | overrides | status | " + " | ".join(cells) + " |",
+        "|---|---|---|" + "---|" * len(cells),
+    ]
+    table = Table(title=f"ablation: {', '.join(plan['swept_keys'])}")
+    for name in ["cell", "overrides", "status", *cells]:
+        table.add_column(name)
+    for row in rows:
+        entries = []
+        for cell in cells:
+            if f"{cell} success" in row:
+                entries.append(
+                    f"{100 * row[f'{cell} success']:.0f}% [{100 * row[f'{cell} ci_low']:.0f}, "
+                    f"{100 * row[f'{cell} ci_high']:.0f}] p={row[f'{cell} mcnemar_p']:.2g}"
+                )
+            else:
+                entries.append("-")
+        lines.append(f"| {row['cell']} | {row['overrides']} | {row['status']} | " + " | ".join(entries) + " |")
+        table.add_row(str(row["cell"]), row["overrides"], row["status"], *entries)
+    (ctx.run_dir / "ablation.md").write_text("\n".join(lines) + "\n")
+    _plot(rows, plan, ctx.run_dir / "ablation.png")
+    (ctx.run_dir / "ablation.json").write_text(json.dumps(rows, indent=2))
+    ctx.console.print(table)
+    failed = [r for r in rows if r["status"] != "FINISHED"]
+    if failed:
+        ctx.console.print(f"{len(failed)} cell(s) did not finish; re-run the same command to redo them")
+    for name in ("ablation.csv", "ablation.md", "ablation.png", "ablation.json", "cells.json"):
+        ctx.log_artifact(ctx.run_dir / name)
+    ctx.log_metrics(
+        {f"cells_{s.lower().replace(' ', '_')}": sum(r["status"] == s for r in rows) for s in ("FINISHED", "FAILED")}
+    )
+    return rows
