@@ -1,2 +1,21 @@
-# Bitcraze Crazyflie 2 (values to be sourced by the evaluation issue).
+# Bitcraze Crazyflie 2: physical parameters and their sources are in wavelander/sim/assets/cf2.xml.
+# Gains: attitude loop ~20 rad/s natural frequency (damping 0.8); vertical velocity loop kp_z = 5 1/s
+# (time constant ~0.2 s, inside the training env's randomised range, see tests/test_control_step.py).
 name: cf2
+source: builtin
+menagerie_path: null
+menagerie_moment_limit_nm: [0.0083, 0.0083, 0.0075]
+menagerie_gear: [0.028, 0.028, 0.015, 0.003]
+lateral_kp: 1.5
+lateral_ki: 0.1
+lateral_kd: 0.0
+lateral_integral_max: 0.5
+lateral_speed_max: 0.5
+vel_kp: [4.0, 4.0, 5.0]
+vel_ki: [1.0, 1.0, 2.0]
+vel_kd: [0.0, 0.0, 0.0]
+vel_integral_max: 2.0
+att_kr: [400.0, 400.0, 100.0]
+att_kw: [32.0, 32.0, 16.0]
+tilt_limit_deg: 30.0
+min_vertical_accel: 2.0

@@ -1,9 +1,21 @@
-# Skydio X2 (values to be sourced by the evaluation issue).
+# Skydio X2: physical parameters and their sources are in wavelander/sim/assets/x2.xml.
+# Gains: the heavier vehicle gets a slower attitude loop (~15 rad/s) and velocity loop (kp_z = 4 1/s,
+# time constant ~0.25 s, inside the training env's randomised range, see tests/test_control_step.py).
 name: x2
-mass_kg: 1.325
-inertia: [0.0366, 0.0254, 0.0566]
-arm_length_m: 0.228
-max_rotor_thrust_n: 13.0
-yaw_moment_coeff_m: 0.0201
-gear_depth_m: 0.02
-gear_half_span_m: 0.12
+source: builtin
+menagerie_path: null
+menagerie_moment_limit_nm: [2.3, 1.8, 0.5]
+menagerie_gear: [0.10, 0.10, 0.036, 0.01]
+lateral_kp: 1.2
+lateral_ki: 0.1
+lateral_kd: 0.0
+lateral_integral_max: 0.5
+lateral_speed_max: 0.5
+vel_kp: [3.0, 3.0, 4.0]
+vel_ki: [0.8, 0.8, 1.5]
+vel_kd: [0.0, 0.0, 0.0]
+vel_integral_max: 2.0
+att_kr: [225.0, 225.0, 64.0]
+att_kw: [24.0, 24.0, 12.0]
+tilt_limit_deg: 30.0
+min_vertical_accel: 2.0

@@ -1,4 +1,9 @@
-"""Schema of a vehicle: physical parameters, landing gear, and the gains of its cascaded controller."""
+"""Schema of a vehicle: which MJCF to fly and the gains of its cascaded controller.
+
+The physical parameters (mass, inertia, rotor layout, thrust limits, landing gear) live in the vehicle's MJCF
+(wavelander/sim/assets/<name>.xml, each number with its source) and are read from the compiled model, so there is
+one source of truth; this schema holds the controller gains and the adaptations a Menagerie model needs.
+"""
 
 from __future__ import annotations
 
@@ -9,45 +14,45 @@ from wavelander.config.fields import bounded
 
 @dataclass
 class VehicleConfig:
-    """A quadrotor for the MuJoCo evaluation; sources of each number are in the preset YAML."""
+    """A quadrotor for the MuJoCo evaluation and the gains of its controller (paper, "Platform-Relative ...")."""
 
     name: str = "cf2"
-    """Preset label (cf2 or x2)."""
+    """Preset label and builtin MJCF name (cf2 or x2)."""
     source: str = "builtin"
     """'builtin' (the project's MJCF, written from published parameters) or 'menagerie' (Menagerie's model)."""
     menagerie_path: str | None = None
-    """Folder of the Menagerie model when source=menagerie (None: the mujoco-menagerie package)."""
-    mass_kg: float = bounded(0.027, gt=0.0)
-    """Total mass."""
-    inertia: list[float] = bounded([2.3951e-5, 2.3951e-5, 3.2347e-5], gt=0.0)
-    """Principal moments of inertia Ixx, Iyy, Izz in kg m^2."""
-    arm_length_m: float = bounded(0.0397, gt=0.0)
-    """Distance from the centre to each rotor axis."""
-    max_rotor_thrust_n: float = bounded(0.1491, gt=0.0)
-    """Per-rotor thrust limit."""
-    yaw_moment_coeff_m: float = bounded(0.0251, gt=0.0)
-    """Rotor drag torque per unit thrust (km / kf)."""
-    gear_depth_m: float = bounded(0.015, gt=0.0)
-    """Depth of the lowest landing-gear point below the body origin."""
-    gear_half_span_m: float = bounded(0.03, gt=0.0)
-    """Half distance between the landing-gear feet."""
-    lateral_kp: float = bounded(1.0, ge=0.0)
-    """SE(2) position PID proportional gain (1/s)."""
-    lateral_ki: float = bounded(0.0, ge=0.0)
-    """SE(2) position PID integral gain."""
+    """Menagerie model folder (e.g. .../bitcraze_crazyflie_2) when source=menagerie; None: the mujoco-menagerie
+    package's copy."""
+    menagerie_moment_limit_nm: list[float] = bounded([0.0083, 0.0083, 0.0075], gt=0.0)
+    """Body-moment range |tau_x|, |tau_y|, |tau_z| given to a Menagerie model actuated by body moments (CF2),
+    whose own range (1e-5 N m) cannot fly it; defaults: the builtin CF2's rotor capability."""
+    menagerie_gear: list[float] = bounded([0.028, 0.028, 0.015, 0.003], gt=0.0)
+    """Landing-gear feet added to a Menagerie model (it has none): half span x, half span y, depth of the lowest
+    point below the body origin, foot radius, in metres."""
+    lateral_kp: float = bounded(1.5, ge=0.0)
+    """SE(2) position PID proportional gain on the pad position error (1/s)."""
+    lateral_ki: float = bounded(0.1, ge=0.0)
+    """SE(2) position PID integral gain (1/s^2)."""
     lateral_kd: float = bounded(0.0, ge=0.0)
-    """SE(2) position PID derivative gain."""
-    lateral_speed_max: float = bounded(1.0, gt=0.0)
+    """SE(2) position PID derivative gain on the error rate (dimensionless)."""
+    lateral_integral_max: float = bounded(0.5, ge=0.0)
+    """Anti-windup bound of each lateral position-error integral, in m s."""
+    lateral_speed_max: float = bounded(0.5, gt=0.0)
     """Limit of the lateral velocity reference, in m/s."""
-    vel_kp: list[float] = bounded([4.0, 4.0, 6.0], ge=0.0)
-    """Velocity PID proportional gains x, y, z (1/s)."""
-    vel_ki: list[float] = bounded([0.5, 0.5, 1.0], ge=0.0)
-    """Velocity PID integral gains."""
+    vel_kp: list[float] = bounded([4.0, 4.0, 5.0], ge=0.0)
+    """Velocity PID proportional gains x, y, z (1/s); kp_z sets the vertical time constant, about 1/kp_z."""
+    vel_ki: list[float] = bounded([1.0, 1.0, 2.0], ge=0.0)
+    """Velocity PID integral gains x, y, z (1/s^2)."""
     vel_kd: list[float] = bounded([0.0, 0.0, 0.0], ge=0.0)
-    """Velocity PID derivative gains."""
-    att_kr: list[float] = bounded([1.0, 1.0, 0.3], ge=0.0)
-    """SE(3) attitude gain on the rotation error, per body axis, in units of inertia (1/s^2)."""
-    att_kw: list[float] = bounded([0.1, 0.1, 0.05], ge=0.0)
-    """SE(3) attitude gain on the angular-velocity error, in units of inertia (1/s)."""
+    """Velocity PID derivative gains x, y, z (dimensionless), on the backward-differenced error."""
+    vel_integral_max: float = bounded(2.0, ge=0.0)
+    """Anti-windup bound of each velocity-error integral term ki * int(e_v), in m/s^2."""
+    att_kr: list[float] = bounded([400.0, 400.0, 100.0], ge=0.0)
+    """SE(3) attitude gain on the rotation error per body axis, as angular acceleration per unit error (1/s^2);
+    multiplied by the inertia to give torque."""
+    att_kw: list[float] = bounded([32.0, 32.0, 16.0], ge=0.0)
+    """SE(3) attitude gain on the angular-velocity error per body axis (1/s), multiplied by the inertia."""
     tilt_limit_deg: float = bounded(30.0, gt=0.0, lt=90.0)
-    """Largest tilt of the desired thrust direction from vertical."""
+    """Largest tilt of the desired thrust direction z_des from vertical."""
+    min_vertical_accel: float = bounded(2.0, gt=0.0)
+    """Floor of the desired vertical acceleration (m/s^2, thrust above free fall) so z_des never points down."""

@@ -1,0 +1,189 @@
+"""Cascaded quadrotor controller, vectorised over episodes: pure stages plus one state object for the integrals.
+
+Lateral SE(2) PID on the pad position error -> horizontal velocity reference; velocity PID with gravity
+compensation -> desired acceleration; thrust direction z_des = a_des / |a_des| under a tilt limit; SE(3) geometric
+attitude control (Lee et al., 2010) -> body torques and collective thrust; a mixer to actuator commands that
+keeps thrust and roll/pitch ahead of yaw when the actuators saturate. Everything runs every physics step; the
+vertical velocity reference comes from the strategy at the control rate.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from wavelander.config.vehicle import VehicleConfig
+from wavelander.sim.rotation import mat_vec
+from wavelander.sim.vehicle import Vehicle
+
+
+@dataclass(frozen=True)
+class Gains:
+    """Controller gains of one vehicle as arrays, from its VehicleConfig."""
+
+    lateral: np.ndarray
+    """[3] kp, ki, kd of the SE(2) position PID."""
+    lateral_integral_max: float
+    lateral_speed_max: float
+    vel_kp: np.ndarray
+    vel_ki: np.ndarray
+    vel_kd: np.ndarray
+    vel_integral_max: float
+    att_kr: np.ndarray
+    att_kw: np.ndarray
+    tan_tilt_limit: float
+    min_vertical_accel: float
+
+    @classmethod
+    def from_config(cls, cfg: VehicleConfig) -> Gains:
+        return cls(
+            lateral=np.array([cfg.lateral_kp, cfg.lateral_ki, cfg.lateral_kd]),
+            lateral_integral_max=cfg.lateral_integral_max,
+            lateral_speed_max=cfg.lateral_speed_max,
+            vel_kp=np.array(cfg.vel_kp, dtype=float),
+            vel_ki=np.array(cfg.vel_ki, dtype=float),
+            vel_kd=np.array(cfg.vel_kd, dtype=float),
+            vel_integral_max=cfg.vel_integral_max,
+            att_kr=np.array(cfg.att_kr, dtype=float),
+            att_kw=np.array(cfg.att_kw, dtype=float),
+            tan_tilt_limit=float(np.tan(np.radians(cfg.tilt_limit_deg))),
+            min_vertical_accel=cfg.min_vertical_accel,
+        )
+
+
+def lateral_velocity_reference(
+    error: np.ndarray, error_rate: np.ndarray, integral: np.ndarray, gains: Gains
+) -> np.ndarray:
+    """SE(2) PID v_ref_xy = Kp e + Ki int(e) + Kd de/dt [B, 2], its norm limited to lateral_speed_max."""
+    kp, ki, kd = gains.lateral
+    v = kp * error + ki * integral + kd * error_rate
+    norm = np.sqrt(v[:, 0] ** 2 + v[:, 1] ** 2)
+    scale = np.minimum(1.0, gains.lateral_speed_max / np.maximum(norm, 1e-12))
+    return v * scale[:, None]
+
+
+def desired_acceleration(
+    error: np.ndarray, integral: np.ndarray, error_rate: np.ndarray, gains: Gains, gravity: float
+) -> np.ndarray:
+    """Velocity PID with gravity compensation: a_des = Kp e_v + Ki int(e_v) + Kd de_v/dt + [0, 0, g0], [B, 3]."""
+    a = gains.vel_kp * error + integral + gains.vel_kd * error_rate
+    a[:, 2] += gravity
+    return a
+
+
+def limit_tilt(a: np.ndarray, gains: Gains) -> np.ndarray:
+    """Desired acceleration with a vertical floor and its horizontal part cut to the tilt limit."""
+    az = np.maximum(a[:, 2], gains.min_vertical_accel)
+    horizontal = np.sqrt(a[:, 0] ** 2 + a[:, 1] ** 2)
+    scale = np.minimum(1.0, az * gains.tan_tilt_limit / np.maximum(horizontal, 1e-12))
+    return np.stack([a[:, 0] * scale, a[:, 1] * scale, az], -1)
+
+
+def desired_rotation(z_des: np.ndarray) -> np.ndarray:
+    """R_des [B, 3, 3] with third column z_des and zero heading (the body x axis in the world x-z plane)."""
+    x_c = np.zeros_like(z_des)
+    x_c[:, 0] = 1.0
+    y = np.cross(z_des, x_c)
+    y /= np.linalg.norm(y, axis=-1, keepdims=True)
+    x = np.cross(y, z_des)
+    return np.stack([x, y, z_des], -1)
+
+
+def attitude_torque(
+    rotation: np.ndarray, omega: np.ndarray, rotation_des: np.ndarray, inertia: np.ndarray, gains: Gains
+) -> np.ndarray:
+    """SE(3) geometric attitude law: tau = J (-kR e_R - kW e_W) + w x J w in the body frame, [B, 3].
+
+    e_R = vee(R_des^T R - R^T R_des) / 2 and e_W = w (hover: zero desired rate).
+    """
+    m = np.einsum("bji,bjk->bik", rotation_des, rotation)
+    skew = m - np.swapaxes(m, 1, 2)
+    e_r = 0.5 * np.stack([skew[:, 2, 1], skew[:, 0, 2], skew[:, 1, 0]], -1)
+    alpha = -gains.att_kr * e_r - gains.att_kw * omega
+    j = inertia[None]
+    return mat_vec(j, alpha) + np.cross(omega, mat_vec(j, omega))
+
+
+def _largest_step(base: np.ndarray, direction: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """Largest s in [0, 1] with lo <= base + s * direction <= hi for every actuator, per row [B]."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        up = np.where(direction > 0, (hi - base) / direction, np.inf)
+        down = np.where(direction < 0, (lo - base) / direction, np.inf)
+    return np.clip(np.minimum(up, down).min(axis=1), 0.0, 1.0)
+
+
+def mix(thrust: np.ndarray, torque: np.ndarray, vehicle: Vehicle) -> np.ndarray:
+    """Actuator commands [B, nu] for collective thrust [B] and body torque [B, 3], thrust and roll/pitch first.
+
+    The thrust is cut to what the actuators can give with no torque; then the roll/pitch torque is scaled down
+    until it fits beside that thrust; then the yaw torque is scaled to fit beside both.
+    """
+    inv = vehicle.allocation_inverse
+    lo, hi = vehicle.ctrl_min, vehicle.ctrl_max
+    per_thrust = inv[:, 0]
+    positive = per_thrust > 0
+    t_max = np.min(hi[positive] / per_thrust[positive]) if positive.any() else np.inf
+    base = np.clip(thrust, 0.0, t_max)[:, None] * per_thrust
+    roll_pitch = torque[:, 0, None] * inv[:, 1] + torque[:, 1, None] * inv[:, 2]
+    base = base + _largest_step(base, roll_pitch, lo, hi)[:, None] * roll_pitch
+    yaw = torque[:, 2, None] * inv[:, 3]
+    base = base + _largest_step(base, yaw, lo, hi)[:, None] * yaw
+    return np.clip(base, lo, hi)
+
+
+class CascadedController:
+    """Integrator state of B episodes and the full cascade from vehicle and pad state to actuator commands."""
+
+    def __init__(self, vehicle: Vehicle, gains: Gains, n: int, dt: float, gravity: float = 9.81) -> None:
+        self.vehicle = vehicle
+        self.gains = gains
+        self.dt = dt
+        self.gravity = gravity
+        self.lateral_integral = np.zeros((n, 2))
+        self.vel_integral = np.zeros((n, 3))
+        self.previous_vel_error = np.zeros((n, 3))
+        self.started = np.zeros(n, dtype=bool)
+
+    def keep(self, mask: np.ndarray) -> None:
+        """Drop the episodes where mask is False (batch compaction)."""
+        self.lateral_integral = self.lateral_integral[mask]
+        self.vel_integral = self.vel_integral[mask]
+        self.previous_vel_error = self.previous_vel_error[mask]
+        self.started = self.started[mask]
+
+    def __call__(
+        self,
+        position: np.ndarray,
+        velocity: np.ndarray,
+        rotation: np.ndarray,
+        omega: np.ndarray,
+        target_xy: np.ndarray,
+        target_vxy: np.ndarray,
+        v_ref_z: np.ndarray,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Actuator commands [B, nu] and the velocity reference [B, 3] for one physics step.
+
+        position, velocity: world [B, 3] of the body origin; rotation: body-to-world [B, 3, 3]; omega: body-frame
+        angular velocity [B, 3]; target_xy, target_vxy: pad centre and its velocity [B, 2]; v_ref_z: [B].
+        """
+        g, dt = self.gains, self.dt
+        error_xy = target_xy - position[:, :2]
+        self.lateral_integral = np.clip(
+            self.lateral_integral + error_xy * dt, -g.lateral_integral_max, g.lateral_integral_max
+        )
+        v_xy = lateral_velocity_reference(error_xy, target_vxy - velocity[:, :2], self.lateral_integral, g)
+        v_ref = np.concatenate([v_xy, v_ref_z[:, None]], axis=1)
+        error_v = v_ref - velocity
+        self.vel_integral = np.clip(
+            self.vel_integral + g.vel_ki * error_v * dt, -g.vel_integral_max, g.vel_integral_max
+        )
+        error_rate = np.where(self.started[:, None], (error_v - self.previous_vel_error) / dt, 0.0)
+        self.previous_vel_error = error_v
+        self.started[:] = True
+        a_des = limit_tilt(desired_acceleration(error_v, self.vel_integral, error_rate, g, self.gravity), g)
+        z_des = a_des / np.linalg.norm(a_des, axis=-1, keepdims=True)
+        body_z = rotation[:, :, 2]
+        thrust = self.vehicle.mass * np.maximum((a_des * body_z).sum(-1), 0.0)
+        torque = attitude_torque(rotation, omega, desired_rotation(z_des), self.vehicle.inertia, g)
+        return mix(thrust, torque, self.vehicle), v_ref

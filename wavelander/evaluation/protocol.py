@@ -1,0 +1,352 @@
+"""The paired-seed episode protocol: all episodes of one vehicle ticked in lock-step in batched MuJoCo models.
+
+Seed i (under the master seed) fixes an episode's pad motion (wave.episode_rngs, the same stream `wavelander
+waves` shows), its initial state and its observation noise, each from its own stream, so every strategy and
+vehicle meets the same conditions and no other episode, batch size or thread count shifts them. Per physics
+step: pad pose from the wave trajectory (linearly interpolated), touchdown check, strategy at the control rate,
+cascaded controller, one mj_step for the whole batch.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from wavelander.attitude import quat_from_roll_pitch, tilt_from_quat
+from wavelander.config import RootConfig
+from wavelander.config.vehicle import VehicleConfig
+from wavelander.config.wave import WaveConfig
+from wavelander.control.cascade import CascadedController, Gains
+from wavelander.errors import ConfigError
+from wavelander.evaluation.strategies import STRATEGIES, Strategy
+from wavelander.observation import build_observation
+from wavelander.sim.contact import sphere_contacts
+from wavelander.sim.rotation import mat_vec, quat_to_mat
+from wavelander.sim.scene import BatchScene
+from wavelander.sim.vehicle import Vehicle
+from wavelander.wave import episode_rngs, rollout, sample_episode_params
+
+EPISODE_FIELDS = (
+    "vehicle",
+    "wave",
+    "strategy",
+    "seed",
+    "landed",
+    "success",
+    "theta_td",
+    "pad_tilt_td",
+    "impact_speed",
+    "lateral_offset",
+    "h_td",
+    "contact",
+    "time_to_touchdown",
+    "align_time",
+    "max_pad_tilt",
+    "retreats",
+)
+"""Columns of episodes.csv, in order."""
+
+
+@dataclass(frozen=True)
+class EpisodeSpec:
+    """One episode of the grid."""
+
+    vehicle: str
+    wave: str
+    strategy: str
+    seed: int
+
+
+@dataclass(frozen=True)
+class WaveTrack:
+    """Pad motion of seeds 0..S-1 of one wave preset at wave dt: pose and rate [S, T + 1, 3]."""
+
+    dt: float
+    pose: np.ndarray
+    rate: np.ndarray
+
+
+@dataclass
+class Trace:
+    """Per-control-step record of one traced episode."""
+
+    spec: EpisodeSpec
+    columns: dict[str, list[float]] = field(
+        default_factory=lambda: {k: [] for k in ("t", "h", "hdot", "v_ref", "tilt", "engaged", "contact")}
+    )
+
+    def add(self, **values: float) -> None:
+        for key, value in values.items():
+            self.columns[key].append(float(value))
+
+
+def check_rates(config: RootConfig, wave_dt: float) -> tuple[int, int]:
+    """Physics steps per control period and per wave step; both must be whole numbers."""
+    dt = config.eval.physics_dt
+    ratios = []
+    for name, period in (("control_dt", config.control_dt), ("wave.dt", wave_dt)):
+        ratio = round(period / dt)
+        if ratio < 1 or abs(ratio * dt - period) > 1e-9:
+            raise ConfigError(
+                f"{name}={period} is not a whole multiple of eval.physics_dt={dt}",
+                fix="choose eval.physics_dt dividing control_dt and wave.dt (e.g. 0.002)",
+            )
+        ratios.append(ratio)
+    return ratios[0], ratios[1]
+
+
+def wave_track(seed: int, cfg: WaveConfig, seeds: int, duration: float) -> WaveTrack:
+    """Pad motion of every seed of one preset over `duration` seconds (plus two steps for interpolation)."""
+    steps = int(np.ceil(duration / cfg.dt)) + 2
+    rngs = episode_rngs(seed, range(seeds))
+    trajectory = rollout(sample_episode_params(cfg, rngs), rngs, steps)
+    return WaveTrack(dt=cfg.dt, pose=trajectory.pose, rate=trajectory.rate)
+
+
+def episode_streams(seed: int, episode: int) -> tuple[np.random.Generator, np.random.Generator]:
+    """Initial-state and observation-noise generators of one episode, children of SeedSequence([seed, episode])
+    (the pad's stream is that SeedSequence itself, as in wave.episode_rngs)."""
+    init, noise = np.random.SeedSequence([seed, episode]).spawn(2)
+    return np.random.default_rng(init), np.random.default_rng(noise)
+
+
+def initial_conditions(config: RootConfig, seeds: int) -> np.ndarray:
+    """[S, 3] initial height h0 and horizontal offset (x, y) from the pad centre of each seed."""
+    e = config.eval
+    out = np.zeros((seeds, 3))
+    for i in range(seeds):
+        rng, _ = episode_streams(config.seed, i)
+        height = rng.uniform(e.init_height_min, e.init_height_max)
+        radius = rng.uniform(e.init_offset_min, e.init_offset_max)
+        angle = rng.uniform(0.0, 2 * np.pi)
+        out[i] = height, radius * np.cos(angle), radius * np.sin(angle)
+    return out
+
+
+def observation_noise(config: RootConfig, seed: int, steps: int) -> np.ndarray:
+    """[steps, 4] Gaussian noise on [h, hdot, tilt, tilt_rate] of one episode (zeros unless eval.obs_noise)."""
+    if not config.eval.obs_noise:
+        return np.zeros((steps, 4))
+    _, rng = episode_streams(config.seed, seed)
+    scale = np.array([config.env.obs_noise_height] * 2 + [config.env.obs_noise_attitude] * 2)
+    return rng.standard_normal((steps, 4)) * scale
+
+
+def gear_kinematics(
+    position: np.ndarray, rotation: np.ndarray, velocity: np.ndarray, omega: np.ndarray, vehicle: Vehicle
+) -> tuple[np.ndarray, np.ndarray]:
+    """World position and velocity [B, 3] of the lowest landing-gear point."""
+    arm = mat_vec(rotation, np.broadcast_to(vehicle.gear_point, position.shape))
+    return position + arm, velocity + np.cross(mat_vec(rotation, omega), arm)
+
+
+class EpisodeBatch:
+    """B episodes of one vehicle in one batched scene, with every per-episode array the loop needs."""
+
+    def __init__(
+        self,
+        specs: list[EpisodeSpec],
+        config: RootConfig,
+        vehicle: Vehicle,
+        vehicle_cfg: VehicleConfig,
+        tracks: dict[str, WaveTrack],
+        starts: np.ndarray,
+        shared: dict[str, object],
+        pad_velocity: np.ndarray | None = None,
+    ) -> None:
+        e = config.eval
+        n = len(specs)
+        self.specs = list(specs)
+        self.config = config
+        self.vehicle = vehicle
+        self.ids = np.arange(n)
+        self.pose = np.stack([tracks[s.wave].pose[s.seed] for s in specs])
+        self.rate = np.stack([tracks[s.wave].rate[s.seed] for s in specs])
+        self.pad_velocity = np.zeros((n, 2)) if pad_velocity is None else np.asarray(pad_velocity, dtype=float)
+        self.strategy_names = sorted({s.strategy for s in specs})
+        self.strategy_of = np.array([self.strategy_names.index(s.strategy) for s in specs])
+        self.strategies: list[Strategy] = [
+            STRATEGIES[name](config, int((self.strategy_of == k).sum()), shared.get(name))
+            for k, name in enumerate(self.strategy_names)
+        ]
+        control_steps = int(np.ceil(e.time_limit_s / config.control_dt)) + 1
+        self.noise = np.stack([observation_noise(config, s.seed, control_steps) for s in specs])
+        self.engaged = np.zeros(n, dtype=bool)
+        self.aligned_ticks = np.zeros(n, dtype=int)
+        self.align_time = np.full(n, np.nan)
+        self.previous_tilt = np.zeros(n)
+        self.v_ref_z = np.zeros(n)
+        self.going_up = np.zeros(n, dtype=bool)
+        self.retreats = np.zeros(n, dtype=int)
+        self.max_tilt = np.zeros(n)
+        self.done = np.zeros(n, dtype=bool)
+        self.controller = CascadedController(vehicle, Gains.from_config(vehicle_cfg), n, e.physics_dt)
+        self.scene = BatchScene(vehicle, n, e.pad_half_size_m, e.pad_thickness_m, e.physics_dt)
+        start = starts[[s.seed for s in specs]]
+        heave0 = self.pose[:, 0, 0]
+        qpos = np.zeros((n, 7))
+        qpos[:, 0:2] = start[:, 1:3]
+        qpos[:, 2] = heave0 + start[:, 0] - vehicle.gear_point[2]
+        qpos[:, 3] = 1.0
+        self.scene.set_state(qpos, np.zeros((n, 6)))
+
+    def local_rows(self, k: int, mask: np.ndarray) -> np.ndarray:
+        """Row indices, within strategy k's own arrays, of the slots selected by mask."""
+        mine = self.strategy_of == k
+        return (np.cumsum(mine) - 1)[mine & mask]
+
+    def keep(self, mask: np.ndarray) -> None:
+        """Drop finished episodes: rebuild the scene with the survivors' exact state and shrink every array."""
+        for k, strategy in enumerate(self.strategies):
+            strategy.keep(mask[self.strategy_of == k])
+        for name in (
+            "ids", "pose", "rate", "pad_velocity", "strategy_of", "noise", "engaged", "aligned_ticks",
+            "align_time", "previous_tilt", "v_ref_z", "going_up", "retreats", "max_tilt", "done",
+        ):  # fmt: skip
+            setattr(self, name, getattr(self, name)[mask])
+        self.controller.keep(mask)
+        qpos, qvel = self.scene.qpos[mask].copy(), self.scene.qvel[mask].copy()
+        e = self.config.eval
+        self.scene = BatchScene(self.vehicle, int(mask.sum()), e.pad_half_size_m, e.pad_thickness_m, e.physics_dt)
+        self.scene.set_state(qpos, qvel)
+
+
+def simulate(
+    specs: list[EpisodeSpec],
+    config: RootConfig,
+    vehicle: Vehicle,
+    vehicle_cfg: VehicleConfig,
+    tracks: dict[str, WaveTrack],
+    starts: np.ndarray,
+    shared: dict[str, object],
+    on_finish: Callable[[list[dict]], None],
+    traces: dict[int, Trace] | None = None,
+    pad_velocity: np.ndarray | None = None,
+) -> None:
+    """Run the episodes `specs` of one vehicle to touchdown or time-out, reporting each finished episode's row.
+
+    traces maps indices into specs to Trace records to fill; pad_velocity [B, 2] drifts the pads laterally.
+    """
+    e = config.eval
+    wave_dt = next(iter(tracks.values())).dt
+    per_control, per_wave = check_rates(config, wave_dt)
+    hold_ticks = round(e.align_hold_s / config.control_dt)
+    limit_steps = round(e.time_limit_s / e.physics_dt)
+    batch = EpisodeBatch(specs, config, vehicle, vehicle_cfg, tracks, starts, shared, pad_velocity)
+    traces = traces or {}
+    step = 0
+    while not batch.done.all():
+        active = ~batch.done
+        if e.compact_fraction > 0 and active.sum() < e.compact_fraction * len(active):
+            batch.keep(active)
+        t = step * e.physics_dt
+        k_wave, sub = divmod(step, per_wave)
+        frac = sub / per_wave
+        pose = (1.0 - frac) * batch.pose[:, k_wave] + frac * batch.pose[:, k_wave + 1]
+        heave_rate = batch.rate[:, k_wave, 0]
+        pad_quat = quat_from_roll_pitch(pose[:, 1], pose[:, 2])
+        pad_rotation = quat_to_mat(pad_quat)
+        pad_xy = batch.pad_velocity * t
+        pad_position = np.concatenate([pad_xy, pose[:, :1]], axis=1)
+        position, rotation, velocity, omega = batch.scene.state()
+        gear, gear_velocity = gear_kinematics(position, rotation, velocity, omega, vehicle)
+        h = gear[:, 2] - pose[:, 0]
+        hdot = gear_velocity[:, 2] - heave_rate
+        tilt = tilt_from_quat(pad_quat)
+        batch.max_tilt = np.maximum(batch.max_tilt, tilt)
+        touching = sphere_contacts(
+            position, rotation, pad_position, pad_rotation, vehicle, e.pad_half_size_m, e.pad_thickness_m
+        )
+        landed = touching.any(axis=1) & ~batch.done
+        timed_out = ~batch.done & ~landed & (step >= limit_steps)
+        finished = landed | timed_out
+        if finished.any():
+            mismatch = np.arccos(np.clip((rotation[:, :, 2] * pad_rotation[:, :, 2]).sum(-1), -1.0, 1.0))
+            rows = []
+            for i in np.flatnonzero(finished):
+                spec = specs[batch.ids[i]]
+                ok = bool(landed[i])
+                nan = float("nan")
+                rows.append(
+                    {
+                        "vehicle": spec.vehicle,
+                        "wave": spec.wave,
+                        "strategy": spec.strategy,
+                        "seed": spec.seed,
+                        "landed": ok,
+                        "success": ok and mismatch[i] <= e.success_threshold,
+                        "theta_td": float(mismatch[i]) if ok else nan,
+                        "pad_tilt_td": float(tilt[i]) if ok else nan,
+                        "impact_speed": float(-hdot[i]) if ok else nan,
+                        "lateral_offset": float(np.hypot(*(gear[i, :2] - pad_xy[i]))) if ok else nan,
+                        "h_td": float(h[i]) if ok else nan,
+                        "contact": ("gear" if touching[i, vehicle.is_gear].any() else "hull") if ok else "none",
+                        "time_to_touchdown": t if ok else nan,
+                        "align_time": float(batch.align_time[i]),
+                        "max_pad_tilt": float(batch.max_tilt[i]),
+                        "retreats": int(batch.retreats[i]),
+                    }
+                )
+                trace = traces.get(int(batch.ids[i]))
+                if trace is not None and ok:
+                    trace.add(t=t, h=h[i], hdot=hdot[i], v_ref=batch.v_ref_z[i], tilt=tilt[i], engaged=1, contact=1)
+            batch.done |= finished
+            on_finish(rows)
+        if step % per_control == 0:
+            _control_tick(batch, step // per_control, t, h, hdot, pad_quat, position, velocity, pad_xy, hold_ticks)
+            for i in np.flatnonzero(~batch.done):
+                trace = traces.get(int(batch.ids[i]))
+                if trace is not None:
+                    trace.add(
+                        t=t, h=h[i], hdot=hdot[i], v_ref=batch.v_ref_z[i], tilt=tilt[i], engaged=batch.engaged[i],
+                        contact=0,
+                    )  # fmt: skip
+        ctrl, _ = batch.controller(position, velocity, rotation, omega, pad_xy, batch.pad_velocity, batch.v_ref_z)
+        batch.scene.apply(ctrl, rotation)
+        batch.scene.set_pads(pad_position, pad_quat)
+        batch.scene.step()
+        step += 1
+
+
+def _control_tick(
+    batch: EpisodeBatch,
+    tick: int,
+    t: float,
+    h: np.ndarray,
+    hdot: np.ndarray,
+    pad_quat: np.ndarray,
+    position: np.ndarray,
+    velocity: np.ndarray,
+    pad_xy: np.ndarray,
+    hold_ticks: int,
+) -> None:
+    """Strategy step at the control rate: observation, lateral-alignment latch, v_ref_z, retreat count."""
+    config, e = batch.config, batch.config.eval
+    if tick == 0:
+        batch.previous_tilt = tilt_from_quat(pad_quat)
+    obs, batch.previous_tilt = build_observation(h, hdot, pad_quat, batch.previous_tilt, config.control_dt)
+    obs = obs + batch.noise[:, tick]
+    offset = np.hypot(*(position[:, :2] - pad_xy).T)
+    speed = np.hypot(*(velocity[:, :2] - batch.pad_velocity).T)
+    aligned = (offset <= e.align_radius_m) & (speed <= e.align_speed_mps)
+    batch.aligned_ticks = np.where(aligned, batch.aligned_ticks + 1, 0)
+    engage = ~batch.engaged & ~batch.done & (batch.aligned_ticks > hold_ticks)
+    if engage.any():
+        batch.engaged |= engage
+        batch.align_time[engage] = t
+        for k, strategy in enumerate(batch.strategies):
+            rows = batch.local_rows(k, engage)
+            if rows.size:
+                strategy.engage(rows)
+    acting = batch.engaged & ~batch.done
+    v_ref = np.zeros(len(h))
+    for k, strategy in enumerate(batch.strategies):
+        mask = acting & (batch.strategy_of == k)
+        if mask.any():
+            v_ref[mask] = strategy.command(batch.local_rows(k, mask), obs[mask])
+    up = v_ref > e.retreat_speed_mps
+    batch.retreats += up & ~batch.going_up & acting & (h < e.retreat_height_m)
+    batch.going_up = up
+    batch.v_ref_z = v_ref

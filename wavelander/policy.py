@@ -1,0 +1,134 @@
+"""Exported WaveLander policies: find, validate and run a TorchScript policy batched over episodes.
+
+Contract (the training stage's export): <run>/exported/policy.pt, forward(obs [B, 4] float32, hidden [L, B, H])
+-> (raw action mean [B, 1], hidden), normaliser baked in; policy.json beside it with observation, action_clip,
+control_dt, rnn_num_layers, rnn_hidden_dim and obs_size.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from wavelander.errors import CheckpointError
+from wavelander.observation import OBSERVATION_NAMES, OBSERVATION_SIZE
+
+CHUNK = 128
+"""Rows per policy call: inference always runs on [CHUNK, 4] blocks so that a row's action never depends on how
+many other episodes share the call (BLAS kernels are chosen by shape)."""
+
+
+def find_policy(path: str | None, output_dir: str) -> Path:
+    """The policy.pt to load: `path` (a file or a folder holding policy.pt or exported/policy.pt), or the newest
+    exported policy under output_dir."""
+    if path is None:
+        found = sorted(Path(output_dir).glob("**/exported/policy.pt"), key=lambda p: p.stat().st_mtime)
+        if not found:
+            raise CheckpointError(
+                f"no exported policy under {output_dir}/",
+                fix="train one (wavelander train) or pass --policy PATH/TO/policy.pt",
+            )
+        return found[-1]
+    candidate = Path(path)
+    for option in (candidate, candidate / "policy.pt", candidate / "exported" / "policy.pt"):
+        if option.is_file():
+            return option
+    raise CheckpointError(f"policy file not found: {path}", fix="pass --policy PATH/TO/exported/policy.pt")
+
+
+class ExportedPolicy:
+    """A loaded policy with one GRU hidden state per episode row."""
+
+    def __init__(self, module: torch.jit.ScriptModule, meta: dict, path: Path) -> None:
+        self.module = module
+        self.meta = meta
+        self.path = path
+        self.action_clip = float(meta["action_clip"])
+        self.control_dt = float(meta["control_dt"])
+        self.hidden_shape = (int(meta["rnn_num_layers"]), int(meta["rnn_hidden_dim"]))
+        self.hidden = torch.zeros(self.hidden_shape[0], 0, self.hidden_shape[1])
+
+    def reset(self, n: int) -> None:
+        """Zero hidden states for n episode rows (episode start)."""
+        self.hidden = torch.zeros(self.hidden_shape[0], n, self.hidden_shape[1])
+
+    def reset_rows(self, rows: np.ndarray) -> None:
+        """Zero the hidden state of some rows (those episodes start now)."""
+        self.hidden[:, torch.as_tensor(rows, dtype=torch.long)] = 0.0
+
+    def keep(self, mask: np.ndarray) -> None:
+        """Drop the rows where mask is False (batch compaction)."""
+        self.hidden = self.hidden[:, torch.as_tensor(mask)]
+
+    @torch.no_grad()
+    def act(self, obs: np.ndarray, rows: np.ndarray | None = None) -> np.ndarray:
+        """Clipped vertical velocity commands [m] for observations [m, 4] of `rows` (all rows when None)."""
+        rows = np.arange(self.hidden.shape[1]) if rows is None else np.asarray(rows)
+        index = torch.as_tensor(rows, dtype=torch.long)
+        hidden = self.hidden[:, index]
+        x = torch.as_tensor(obs, dtype=torch.float32)
+        actions, states = [], []
+        for start in range(0, len(rows), CHUNK):
+            block = x[start : start + CHUNK]
+            h = hidden[:, start : start + CHUNK]
+            pad = CHUNK - block.shape[0]
+            if pad:
+                block = torch.cat([block, block.new_zeros(pad, block.shape[1])])
+                h = torch.cat([h, h.new_zeros(h.shape[0], pad, h.shape[2])], dim=1)
+            action, h = self.module(block, h)
+            actions.append(action[: CHUNK - pad, 0])
+            states.append(h[:, : CHUNK - pad])
+        if rows.size:
+            self.hidden[:, index] = torch.cat(states, dim=1)
+            out = torch.cat(actions).double().numpy()
+        else:
+            out = np.zeros(0)
+        return np.clip(out, -self.action_clip, self.action_clip)
+
+
+def load_policy(path: str | None, output_dir: str) -> ExportedPolicy:
+    """Find, load and validate an exported policy; every failure is a one-line CheckpointError."""
+    file = find_policy(path, output_dir)
+    meta_file = file.with_name("policy.json")
+    if not meta_file.is_file():
+        raise CheckpointError(f"{meta_file} is missing", fix="re-export the policy (wavelander export)")
+    try:
+        meta = json.loads(meta_file.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as error:
+        raise CheckpointError(f"{meta_file} is not valid JSON ({error.msg})", fix="re-export the policy") from None
+    required = ("action_clip", "control_dt", "rnn_num_layers", "rnn_hidden_dim", "obs_size")
+    missing = [k for k in required if k not in meta]
+    if missing:
+        raise CheckpointError(f"{meta_file} lacks {', '.join(missing)}", fix="re-export the policy")
+    if int(meta["obs_size"]) != OBSERVATION_SIZE or list(meta.get("observation", OBSERVATION_NAMES)) != list(
+        OBSERVATION_NAMES
+    ):
+        raise CheckpointError(
+            f"{file} expects a {meta['obs_size']}-entry observation {meta.get('observation')}, evaluation gives "
+            f"{OBSERVATION_SIZE} {list(OBSERVATION_NAMES)}",
+            fix="export a policy trained on the [h, hdot, tilt, tilt_rate] observation",
+        )
+    try:
+        module = torch.jit.load(str(file), map_location="cpu")
+    except Exception as error:  # torch raises RuntimeError, ValueError or pickle errors for a damaged archive
+        first = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
+        raise CheckpointError(
+            f"{file} is not a loadable TorchScript policy ({first[:120]})", fix="re-export the policy"
+        ) from None
+    module.eval()
+    policy = ExportedPolicy(module, meta, file)
+    policy.reset(1)
+    try:
+        action = policy.act(np.zeros((1, OBSERVATION_SIZE)))
+    except Exception as error:  # a module with another signature fails inside TorchScript with RuntimeError
+        first = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
+        raise CheckpointError(
+            f"{file} does not accept a [B, {OBSERVATION_SIZE}] observation and its hidden state ({first[:120]})",
+            fix="export a policy with forward(obs [B, 4], hidden [L, B, H])",
+        ) from None
+    if action.shape != (1,):
+        raise CheckpointError(f"{file} returns actions of shape {tuple(action.shape)}", fix="export a [B, 1] action")
+    return policy

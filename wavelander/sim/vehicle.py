@@ -1,0 +1,182 @@
+"""Vehicle models: load the project's MJCF or a Menagerie original, and extract what the controller and the
+batched scene need (mass, inertia, actuator allocation, landing gear) from the compiled model."""
+
+from __future__ import annotations
+
+import importlib.util
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from wavelander.config.vehicle import VehicleConfig
+from wavelander.errors import ConfigError
+from wavelander.sim.rotation import quat_to_mat
+
+ASSETS = Path(__file__).parent / "assets"
+"""The project's MJCF files, one per builtin vehicle."""
+MENAGERIE_FILES = {"cf2": ("bitcraze_crazyflie_2", "cf2.xml"), "x2": ("skydio_x2", "x2.xml")}
+"""Menagerie folder and file of each vehicle name."""
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """A rigid quadrotor as the evaluation sees it; every array is in the body frame of the free joint."""
+
+    name: str
+    mass: float
+    com: np.ndarray
+    """[3] centre of mass relative to the body origin."""
+    principal_inertia: np.ndarray
+    """[3] principal moments, with iquat the orientation of the principal axes (as MuJoCo stores them)."""
+    iquat: np.ndarray
+    inertia: np.ndarray
+    """[3, 3] inertia tensor about the centre of mass."""
+    allocation: np.ndarray
+    """[4, nu]: collective thrust along body z and torque about the centre of mass per unit actuator command."""
+    allocation_inverse: np.ndarray
+    """[nu, 4] inverse (or pseudo-inverse) of the allocation."""
+    ctrl_min: np.ndarray
+    ctrl_max: np.ndarray
+    sphere_pos: np.ndarray
+    """[S, 3] centres of the contact spheres (landing gear first, then hull points)."""
+    sphere_radius: np.ndarray
+    """[S] their radii."""
+    is_gear: np.ndarray
+    """[S] True for landing-gear spheres."""
+    gear_point: np.ndarray
+    """[3] the lowest landing-gear point (centre of the feet, at their lowest z): the origin of h."""
+
+
+def menagerie_root(cfg: VehicleConfig) -> Path:
+    """Folder of the Menagerie model: the configured path, or the mujoco-menagerie package's copy."""
+    folder, _ = MENAGERIE_FILES[cfg.name]
+    if cfg.menagerie_path is not None:
+        return Path(cfg.menagerie_path)
+    spec = importlib.util.find_spec("mujoco_menagerie")
+    if spec is None or not spec.submodule_search_locations:
+        raise ConfigError(
+            "vehicle.source=menagerie needs a Menagerie model and the mujoco-menagerie package is not installed",
+            fix=f"set vehicle.menagerie_path to a folder holding {folder}/ (e.g. .../mujoco_menagerie/{folder})",
+        )
+    return Path(next(iter(spec.submodule_search_locations))) / folder
+
+
+def _menagerie_spec(cfg: VehicleConfig) -> mujoco.MjSpec:
+    """Menagerie's model adapted to fly: gear feet added, body moments widened (CF2), yaw signs fixed (X2)."""
+    if cfg.name not in MENAGERIE_FILES:
+        raise ConfigError(f"no Menagerie model for vehicle '{cfg.name}'", fix="use vehicle=cf2 or vehicle=x2")
+    root = menagerie_root(cfg)
+    path = root / MENAGERIE_FILES[cfg.name][1]
+    if not path.is_file():
+        path = root / MENAGERIE_FILES[cfg.name][0] / MENAGERIE_FILES[cfg.name][1]
+    if not path.is_file():
+        raise ConfigError(f"Menagerie model not found at {path}", fix="point vehicle.menagerie_path at the folder")
+    spec = mujoco.MjSpec.from_file(str(path))
+    body = spec.worldbody.first_body()
+    half_x, half_y, depth, radius = cfg.menagerie_gear
+    for k, (sx, sy) in enumerate([(1, -1), (-1, -1), (-1, 1), (1, 1)], start=1):
+        body.add_geom(
+            name=f"gear_{k}",
+            type=mujoco.mjtGeom.mjGEOM_SPHERE,
+            size=[radius, 0, 0],
+            pos=[sx * half_x, sy * half_y, -(depth - radius)],
+            mass=0,
+        )
+    for actuator in spec.actuators:
+        gear = np.array(actuator.gear, dtype=float)
+        if not gear[:3].any():
+            axis = int(np.argmax(np.abs(gear[3:])))
+            limit = cfg.menagerie_moment_limit_nm[axis] / abs(gear[3 + axis])
+            actuator.ctrlrange = [-limit, limit]
+    model = spec.compile()
+    allocation = _allocation(model, body_id=1, com=model.body_ipos[1])
+    if np.linalg.matrix_rank(allocation) < 4 and model.nu == 4:
+        # Menagerie X2 issue #219: rotors 1 and 4 share a yaw sign. Diagonal rotors must share one instead.
+        for j, actuator in enumerate(spec.actuators):
+            x, y = model.site_pos[model.actuator_trnid[j, 0], :2]
+            gear = list(actuator.gear)
+            gear[5] = -abs(gear[5]) * np.sign(x * y)
+            actuator.gear = gear
+    return spec
+
+
+def vehicle_spec(cfg: VehicleConfig, physics_dt: float) -> mujoco.MjSpec:
+    """The vehicle's MjSpec (one vehicle, with its actuators), at the evaluation's physics step and integrator."""
+    if cfg.source == "builtin":
+        path = ASSETS / f"{cfg.name}.xml"
+        if not path.is_file():
+            options = ", ".join(sorted(p.stem for p in ASSETS.glob("*.xml")))
+            raise ConfigError(f"unknown vehicle '{cfg.name}'", fix=f"choose one of vehicle: {options}")
+        spec = mujoco.MjSpec.from_file(str(path))
+    elif cfg.source == "menagerie":
+        spec = _menagerie_spec(cfg)
+    else:
+        raise ConfigError(f"unknown vehicle.source '{cfg.source}'", fix="use vehicle.source=builtin or menagerie")
+    spec.option.timestep = physics_dt
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_EULER
+    return spec
+
+
+def _allocation(model: mujoco.MjModel, body_id: int, com: np.ndarray) -> np.ndarray:
+    """[4, nu] thrust along body z and torque about the centre of mass per unit command of each site actuator."""
+    columns = []
+    for j in range(model.nu):
+        if model.actuator_trntype[j] != mujoco.mjtTrn.mjTRN_SITE:
+            raise ConfigError("vehicle actuators must act on sites", fix="use <motor site=...> actuators")
+        site = model.actuator_trnid[j, 0]
+        if model.site_bodyid[site] != body_id:
+            raise ConfigError("vehicle actuator sites must sit on the root body", fix="move the sites")
+        rot = quat_to_mat(model.site_quat[site])
+        gear = model.actuator_gear[j]
+        force = rot @ gear[:3]
+        torque = rot @ gear[3:] + np.cross(model.site_pos[site] - com, force)
+        columns.append([force[2], *torque])
+    return np.array(columns).T
+
+
+def vehicle_from_model(model: mujoco.MjModel, name: str) -> Vehicle:
+    """Extract the Vehicle of a compiled one-vehicle model (root body 1 with a free joint)."""
+    body = 1
+    com = model.body_ipos[body].copy()
+    rot = quat_to_mat(model.body_iquat[body])
+    inertia = rot @ np.diag(model.body_inertia[body]) @ rot.T
+    allocation = _allocation(model, body, com)
+    names = [model.geom(g).name for g in range(model.ngeom)]
+    spheres = [
+        g
+        for g in range(model.ngeom)
+        if model.geom_bodyid[g] == body
+        and model.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE
+        and names[g].startswith(("gear_", "hull_"))
+    ]
+    spheres.sort(key=lambda g: not names[g].startswith("gear_"))
+    is_gear = np.array([names[g].startswith("gear_") for g in spheres])
+    if not is_gear.any():
+        raise ConfigError(f"vehicle '{name}' has no landing gear", fix="add sphere geoms named gear_*")
+    pos = model.geom_pos[spheres].copy()
+    radius = model.geom_size[spheres, 0].copy()
+    lowest = (pos[is_gear, 2] - radius[is_gear]).min()
+    gear_point = np.array([pos[is_gear, 0].mean(), pos[is_gear, 1].mean(), lowest])
+    return Vehicle(
+        name=name,
+        mass=float(model.body_mass[body]),
+        com=com,
+        principal_inertia=model.body_inertia[body].copy(),
+        iquat=model.body_iquat[body].copy(),
+        inertia=inertia,
+        allocation=allocation,
+        allocation_inverse=np.linalg.pinv(allocation),
+        ctrl_min=model.actuator_ctrlrange[:, 0].copy(),
+        ctrl_max=model.actuator_ctrlrange[:, 1].copy(),
+        sphere_pos=pos,
+        sphere_radius=radius,
+        is_gear=is_gear,
+        gear_point=gear_point,
+    )
+
+
+def load_vehicle(cfg: VehicleConfig, physics_dt: float) -> Vehicle:
+    """The Vehicle for a config: compile its MJCF (builtin or Menagerie) and extract it."""
+    return vehicle_from_model(vehicle_spec(cfg, physics_dt).compile(), cfg.name)
