@@ -181,9 +181,10 @@ def ui(
     overrides: Overrides = None,
     port: Annotated[int, typer.Option(min=1, max=65535, help="Port on 127.0.0.1.")] = 5000,
 ) -> None:
-    """Start the MLflow UI on 127.0.0.1 over the same store the runs log to."""
+    """Start the MLflow UI on 127.0.0.1 over the same store the runs log to (one worker, no job runner)."""
 
     def action() -> None:
+        import os
         import subprocess
 
         from wavelander.tracking import resolve_uri
@@ -192,7 +193,8 @@ def ui(
         uri = resolve_uri(config.tracking, config.output_dir)
         typer.echo(f"MLflow UI for {uri} on http://127.0.0.1:{port}")
         command = [sys.executable, "-m", "mlflow", "ui", "--backend-store-uri", uri, "--host", "127.0.0.1"]
-        raise typer.Exit(subprocess.call([*command, "--port", str(port)]))
+        environment = {"MLFLOW_SERVER_ENABLE_JOB_EXECUTION": "false", **os.environ}
+        raise typer.Exit(subprocess.call([*command, "--port", str(port), "--workers", "1"], env=environment))
 
     _guarded(action)
 
