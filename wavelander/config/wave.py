@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
+from wavelander.config.deck import ReplayConfig, SeaStateConfig
 from wavelander.config.fields import bounded
 
 
@@ -13,6 +14,8 @@ class WaveConfig:
 
     name: str = "30deg"
     """Preset label, used in tables and run names."""
+    kind: str = "multisine"
+    """Motion generator: 'multisine' (the paper's model, below), 'spectrum' (ship-like, `sea`), 'replay' (`replay`)."""
     tilt_bound_deg: float = bounded(30.0, gt=0.0, lt=90.0)
     """Per-axis bound A_max of roll and of pitch, in degrees: the deterministic multisine of each axis never
     exceeds it; OU noise may, and the resultant tilt sqrt(roll^2 + pitch^2) can exceed it (paper, Sec. IV-C)."""
@@ -43,8 +46,15 @@ class WaveConfig:
     """Per-episode scale of both bounds, drawn uniformly in [amplitude_scale_min, 1]; below 1 it gives the
     randomised tilt magnitudes of training and validation."""
 
+    sea: SeaStateConfig = field(default_factory=SeaStateConfig)
+    """Settings of the ship-like spectral motion (kind=spectrum)."""
+    replay: ReplayConfig = field(default_factory=ReplayConfig)
+    """Settings of recorded-motion replay (kind=replay)."""
+
     def check(self) -> tuple[list[str], str] | None:
-        """Cross-field consistency: ranges must not be inverted."""
+        """Cross-field consistency: ranges must not be inverted; the generator must exist."""
+        if self.kind not in ("multisine", "spectrum", "replay"):
+            return ["kind"], f"'{self.kind}' is not one of multisine, spectrum, replay"
         if self.freq_min_hz >= self.freq_max_hz:
             return ["freq_min_hz", "freq_max_hz"], (
                 f"frequency min {self.freq_min_hz} Hz must be below max {self.freq_max_hz} Hz"
