@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wavelander.config.vehicle import VehicleConfig
-from wavelander.sim.rotation import mat_vec
+from wavelander.sim.rotation import cross, mat_vec
 from wavelander.sim.vehicle import Vehicle
 
 
@@ -84,9 +84,9 @@ def desired_rotation(z_des: np.ndarray) -> np.ndarray:
     """R_des [B, 3, 3] with third column z_des and zero heading (the body x axis in the world x-z plane)."""
     x_c = np.zeros_like(z_des)
     x_c[:, 0] = 1.0
-    y = np.cross(z_des, x_c)
+    y = cross(z_des, x_c)
     y /= np.linalg.norm(y, axis=-1, keepdims=True)
-    x = np.cross(y, z_des)
+    x = cross(y, z_des)
     return np.stack([x, y, z_des], -1)
 
 
@@ -102,7 +102,7 @@ def attitude_torque(
     e_r = 0.5 * np.stack([skew[:, 2, 1], skew[:, 0, 2], skew[:, 1, 0]], -1)
     alpha = -gains.att_kr * e_r - gains.att_kw * omega
     j = inertia[None]
-    return mat_vec(j, alpha) + np.cross(omega, mat_vec(j, omega))
+    return mat_vec(j, alpha) + cross(omega, mat_vec(j, omega))
 
 
 def _largest_step(base: np.ndarray, direction: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:

@@ -23,7 +23,7 @@ from wavelander.errors import ConfigError
 from wavelander.evaluation.strategies import STRATEGIES, Strategy
 from wavelander.observation import build_observation
 from wavelander.sim.contact import sphere_contacts
-from wavelander.sim.rotation import mat_vec, quat_to_mat
+from wavelander.sim.rotation import cross, mat_vec, quat_to_mat
 from wavelander.sim.scene import BatchScene
 from wavelander.sim.vehicle import Vehicle
 from wavelander.wave import episode_rngs, rollout, sample_episode_params
@@ -139,7 +139,7 @@ def gear_kinematics(
 ) -> tuple[np.ndarray, np.ndarray]:
     """World position and velocity [B, 3] of the lowest landing-gear point."""
     arm = mat_vec(rotation, np.broadcast_to(vehicle.gear_point, position.shape))
-    return position + arm, velocity + np.cross(mat_vec(rotation, omega), arm)
+    return position + arm, velocity + cross(mat_vec(rotation, omega), arm)
 
 
 class EpisodeBatch:
@@ -202,9 +202,22 @@ class EpisodeBatch:
         for k, strategy in enumerate(self.strategies):
             strategy.keep(mask[self.strategy_of == k])
         for name in (
-            "ids", "pose", "rate", "pad_velocity", "strategy_of", "noise", "engaged", "aligned_ticks",
-            "align_time", "previous_tilt", "v_ref_z", "going_up", "retreats", "max_tilt", "done",
-        ):  # fmt: skip
+            "ids",
+            "pose",
+            "rate",
+            "pad_velocity",
+            "strategy_of",
+            "noise",
+            "engaged",
+            "aligned_ticks",
+            "align_time",
+            "previous_tilt",
+            "v_ref_z",
+            "going_up",
+            "retreats",
+            "max_tilt",
+            "done",
+        ):
             setattr(self, name, getattr(self, name)[mask])
         self.controller.keep(mask)
         qpos, qvel = self.scene.qpos[mask].copy(), self.scene.qvel[mask].copy()
@@ -276,7 +289,7 @@ def simulate(
                         "strategy": spec.strategy,
                         "seed": spec.seed,
                         "landed": ok,
-                        "success": ok and mismatch[i] <= e.success_threshold,
+                        "success": bool(ok and mismatch[i] <= e.success_threshold),
                         "theta_td": float(mismatch[i]) if ok else nan,
                         "pad_tilt_td": float(tilt[i]) if ok else nan,
                         "impact_speed": float(-hdot[i]) if ok else nan,
@@ -300,9 +313,14 @@ def simulate(
                 trace = traces.get(int(batch.ids[i]))
                 if trace is not None:
                     trace.add(
-                        t=t, h=h[i], hdot=hdot[i], v_ref=batch.v_ref_z[i], tilt=tilt[i], engaged=batch.engaged[i],
+                        t=t,
+                        h=h[i],
+                        hdot=hdot[i],
+                        v_ref=batch.v_ref_z[i],
+                        tilt=tilt[i],
+                        engaged=batch.engaged[i],
                         contact=0,
-                    )  # fmt: skip
+                    )
         ctrl, _ = batch.controller(position, velocity, rotation, omega, pad_xy, batch.pad_velocity, batch.v_ref_z)
         batch.scene.apply(ctrl, rotation)
         batch.scene.set_pads(pad_position, pad_quat)

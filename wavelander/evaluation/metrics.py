@@ -1,0 +1,94 @@
+"""Pure statistics of the evaluation: Wilson intervals, the exact paired McNemar test, theta_td bins and the
+per-cell summary."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+import numpy as np
+from scipy.stats import binom
+
+BIN_EDGES = (0.10, 0.15, 0.25)
+"""Upper edges (rad) of the stacked theta_td bins of the paper's figure: <= 0.10, 0.10-0.15, 0.15-0.25, > 0.25."""
+BIN_LABELS = ("<= 0.10", "0.10-0.15", "0.15-0.25", "> 0.25", "no landing")
+"""Labels of the bins, the last one for episodes that timed out."""
+
+
+def wilson_interval(successes: int, trials: int, z: float = 1.959963984540054) -> tuple[float, float]:
+    """Wilson score interval of a binomial proportion (95 % by default); (0, 1) when there are no trials."""
+    if trials == 0:
+        return 0.0, 1.0
+    p = successes / trials
+    denominator = 1 + z * z / trials
+    centre = (p + z * z / (2 * trials)) / denominator
+    half = z * math.sqrt(p * (1 - p) / trials + z * z / (4 * trials * trials)) / denominator
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def mcnemar_exact(only_first: int, only_second: int) -> float:
+    """Two-sided exact McNemar p-value from the discordant pair counts (binomial test of b vs c at 1/2)."""
+    n = only_first + only_second
+    if n == 0:
+        return 1.0
+    return float(min(1.0, 2 * binom.cdf(min(only_first, only_second), n, 0.5)))
+
+
+def theta_bins(theta: Iterable[float], landed: Iterable[bool]) -> list[int]:
+    """Counts of episodes per BIN_LABELS bin (a landing's theta_td bin, or 'no landing')."""
+    counts = [0] * len(BIN_LABELS)
+    for value, ok in zip(theta, landed, strict=True):
+        if not ok:
+            counts[-1] += 1
+        else:
+            counts[int(np.searchsorted(BIN_EDGES, value, side="left"))] += 1
+    return counts
+
+
+def summarise_cell(rows: list[Mapping[str, Any]]) -> dict[str, Any]:
+    """Success rate with its Wilson interval, theta_td percentiles and bins, and means of one cell's episodes."""
+    n = len(rows)
+    wins = sum(bool(r["success"]) for r in rows)
+    landed = [r for r in rows if r["landed"]]
+    theta = np.array([r["theta_td"] for r in landed], dtype=float)
+    low, high = wilson_interval(wins, n)
+
+    def mean(key: str) -> float | None:
+        values = [float(r[key]) for r in landed]
+        return float(np.mean(values)) if values else None
+
+    return {
+        "episodes": n,
+        "successes": wins,
+        "success_rate": wins / n if n else 0.0,
+        "success_ci95": [low, high],
+        "landed": len(landed),
+        "theta_td_percentiles": {
+            str(q): float(np.percentile(theta, q)) if theta.size else None for q in (10, 25, 50, 75, 90)
+        },
+        "bins": dict(
+            zip(BIN_LABELS, theta_bins([r["theta_td"] for r in rows], [r["landed"] for r in rows]), strict=True)
+        ),
+        "mean_impact_speed": mean("impact_speed"),
+        "mean_lateral_offset": mean("lateral_offset"),
+        "mean_time_to_touchdown": mean("time_to_touchdown"),
+        "mean_max_pad_tilt": float(np.mean([r["max_pad_tilt"] for r in rows])) if rows else None,
+        "mean_retreats": float(np.mean([r["retreats"] for r in rows])) if rows else None,
+        "hull_contacts": sum(r["contact"] == "hull" for r in rows),
+    }
+
+
+def paired_test(rows: list[Mapping[str, Any]], reference: list[Mapping[str, Any]]) -> dict[str, Any]:
+    """Exact McNemar test of a strategy against the reference on the seeds both ran."""
+    ours = {r["seed"]: bool(r["success"]) for r in rows}
+    theirs = {r["seed"]: bool(r["success"]) for r in reference}
+    seeds = sorted(set(ours) & set(theirs))
+    only_ours = sum(ours[s] and not theirs[s] for s in seeds)
+    only_theirs = sum(theirs[s] and not ours[s] for s in seeds)
+    return {
+        "pairs": len(seeds),
+        "only_this": only_ours,
+        "only_reference": only_theirs,
+        "p_value": mcnemar_exact(only_ours, only_theirs),
+    }

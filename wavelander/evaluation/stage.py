@@ -1,0 +1,287 @@
+"""`wavelander eval`: the paired-seed MuJoCo evaluation of vertical strategies, its table, figures and logs.
+
+Cells are vehicle x wave x strategy; `eval=paper` (or `--grid paper`) is the paper's grid. All episodes of one
+vehicle run in lock-step batches; each finished episode is appended to episodes.csv at once, so an interrupted
+grid keeps what it finished. At the end the file is rewritten sorted, and summary.json, table.md and the figures
+are written before anything is logged to MLflow.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import time
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+from wavelander.config import RootConfig, compose
+from wavelander.config.vehicle import VehicleConfig
+from wavelander.config.wave import WaveConfig
+from wavelander.evaluation import figures
+from wavelander.evaluation.metrics import paired_test, summarise_cell
+from wavelander.evaluation.protocol import (
+    EPISODE_FIELDS,
+    EpisodeSpec,
+    Trace,
+    check_rates,
+    initial_conditions,
+    simulate,
+    wave_track,
+)
+from wavelander.evaluation.strategies import DISPLAY_NAMES, STRATEGIES, check_strategies
+from wavelander.sim.vehicle import load_vehicle
+
+
+def _user_overrides(overrides: list[str]) -> list[str]:
+    """The run's overrides without its vehicle/wave preset choices (each listed preset replaces those)."""
+    return [o for o in overrides if o.lstrip("+~").split("=", 1)[0] not in ("vehicle", "wave")]
+
+
+def cell_configs(config: RootConfig, overrides: list[str]) -> tuple[list[VehicleConfig], list[WaveConfig]]:
+    """Vehicle and wave configs of the grid: eval.vehicles / eval.waves presets with the run's other overrides
+    applied to each, or the composed vehicle / wave when the list is None."""
+    rest = _user_overrides(overrides)
+    vehicles = (
+        [config.vehicle]
+        if config.eval.vehicles is None
+        else [compose([*rest, f"vehicle={v}"]).vehicle for v in config.eval.vehicles]
+    )
+    waves = (
+        [config.wave] if config.eval.waves is None else [compose([*rest, f"wave={w}"]).wave for w in config.eval.waves]
+    )
+    return vehicles, waves
+
+
+def _csv_value(value: Any) -> Any:
+    if isinstance(value, float):
+        return "" if math.isnan(value) else f"{value:.6g}"
+    if isinstance(value, bool):
+        return int(value)
+    return value
+
+
+def _sort_key(row: Mapping[str, Any]) -> tuple:
+    return row["vehicle"], row["wave"], row["strategy"], row["seed"]
+
+
+def run_grid(
+    config: RootConfig,
+    vehicles: list[VehicleConfig],
+    waves: list[WaveConfig],
+    out_dir: Path,
+    console: Any = None,
+) -> tuple[list[dict], list[Trace], float]:
+    """Run every episode of the grid, appending rows to out_dir/episodes.csv as they finish.
+
+    Returns the rows (sorted), the traces of the first eval.traces seeds, and the wall time in seconds.
+    """
+    e = config.eval
+    check_strategies(e.strategies)
+    for wave in waves:
+        check_rates(config, wave.dt)
+    shared: dict[str, object] = {}
+    if any(STRATEGIES[s].needs_policy for s in e.strategies):
+        from wavelander.policy import load_policy
+
+        policy = load_policy(e.policy, config.output_dir)
+        if abs(policy.control_dt - config.control_dt) > 1e-9:
+            from wavelander.errors import CheckpointError
+
+            raise CheckpointError(
+                f"{policy.path} runs at control_dt={policy.control_dt}, this evaluation at {config.control_dt}",
+                fix=f"set control_dt={policy.control_dt}",
+            )
+        shared = {s: policy for s in e.strategies if STRATEGIES[s].needs_policy}
+    if e.torch_threads:
+        import torch
+
+        torch.set_num_threads(e.torch_threads)
+    loaded = {v.name: load_vehicle(v, e.physics_dt) for v in vehicles}
+    tracks = {w.name: wave_track(config.seed, w, e.seeds, e.time_limit_s) for w in waves}
+    starts = initial_conditions(config, e.seeds)
+    rows: list[dict] = []
+    traces: list[Trace] = []
+    path = out_dir / "episodes.csv"
+    started = time.perf_counter()
+    with (
+        open(path, "w", newline="") as handle,
+        Progress(
+            TextColumn("[bold]eval[/] {task.description}"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TimeElapsedColumn(),
+            console=console,
+            transient=False,
+            disable=console is None,
+        ) as progress,
+    ):
+        writer = csv.DictWriter(handle, fieldnames=EPISODE_FIELDS)
+        writer.writeheader()
+        total = len(vehicles) * len(waves) * len(e.strategies) * e.seeds
+        task = progress.add_task("episodes", total=total)
+
+        def finish(finished: list[dict]) -> None:
+            for row in finished:
+                writer.writerow({k: _csv_value(v) for k, v in row.items()})
+            handle.flush()
+            rows.extend(finished)
+            progress.advance(task, len(finished))
+
+        for vehicle_cfg in vehicles:
+            specs = [
+                EpisodeSpec(vehicle_cfg.name, w.name, s, i) for w in waves for s in e.strategies for i in range(e.seeds)
+            ]
+            size = e.batch_size or len(specs)
+            for start in range(0, len(specs), size):
+                chunk = specs[start : start + size]
+                chunk_traces = {j: Trace(spec) for j, spec in enumerate(chunk) if spec.seed < e.traces}
+                progress.update(task, description=f"{vehicle_cfg.name}")
+                simulate(
+                    chunk, config, loaded[vehicle_cfg.name], vehicle_cfg, tracks, starts, shared, finish, chunk_traces
+                )
+                traces.extend(chunk_traces.values())
+    wall = time.perf_counter() - started
+    rows.sort(key=_sort_key)
+    with open(path, "w", newline="") as handle:
+        writer = csv.DictWriter(handle, fieldnames=EPISODE_FIELDS)
+        writer.writeheader()
+        writer.writerows({k: _csv_value(v) for k, v in row.items()} for row in rows)
+    return rows, traces, wall
+
+
+def summarise(rows: list[dict], config: RootConfig) -> list[dict[str, Any]]:
+    """One summary per (vehicle, wave, strategy) cell, with the paired test against `constant` where it ran."""
+    cells = []
+    keys = sorted({(r["vehicle"], r["wave"], r["strategy"]) for r in rows})
+    for vehicle, wave, strategy in keys:
+        mine = [r for r in rows if (r["vehicle"], r["wave"], r["strategy"]) == (vehicle, wave, strategy)]
+        cell = {"vehicle": vehicle, "wave": wave, "strategy": strategy, **summarise_cell(mine)}
+        reference = [r for r in rows if (r["vehicle"], r["wave"], r["strategy"]) == (vehicle, wave, "constant")]
+        if strategy != "constant" and reference:
+            cell["mcnemar_vs_constant"] = paired_test(mine, reference)
+        cells.append(cell)
+    return cells
+
+
+def table_markdown(cells: list[dict], waves: list[str], vehicles: list[str], threshold: float) -> str:
+    """The paper's Table: success (theta_td <= threshold) per method x bound, both vehicles, with intervals."""
+    strategies = sorted({c["strategy"] for c in cells}, key=lambda s: (s != "constant", s))
+    lines = [
+        f"Percentage of landings with touchdown attitude mismatch <= {threshold:.2f} rad (Wilson 95 % interval).",
+        "",
+        "| Method | " + " | ".join(waves) + " |",
+        "|---|" + "---|" * len(waves),
+    ]
+    p_lines = []
+    for strategy in strategies:
+        for vehicle in vehicles:
+            entries, p_values = [], []
+            for wave in waves:
+                cell = next(
+                    (c for c in cells if (c["strategy"], c["vehicle"], c["wave"]) == (strategy, vehicle, wave)), None
+                )
+                if cell is None:
+                    entries.append("-")
+                    p_values.append("-")
+                    continue
+                low, high = cell["success_ci95"]
+                entries.append(f"{100 * cell['success_rate']:.0f}% [{100 * low:.0f}, {100 * high:.0f}]")
+                test = cell.get("mcnemar_vs_constant")
+                p_values.append(
+                    f"{test['p_value']:.3g} ({test['only_this']}:{test['only_reference']})" if test else "-"
+                )
+            name = f"{DISPLAY_NAMES.get(strategy, strategy)} ({vehicle.upper()})"
+            lines.append(f"| {name} | " + " | ".join(entries) + " |")
+            if strategy != "constant" and any(p != "-" for p in p_values):
+                p_lines.append(f"| {name} | " + " | ".join(p_values) + " |")
+    if p_lines:
+        lines += [
+            "",
+            "Exact paired McNemar test against constant descent: p (seeds only this method landed well : only "
+            "constant did).",
+            "",
+            "| Method | " + " | ".join(waves) + " |",
+            "|---|" + "---|" * len(waves),
+            *p_lines,
+        ]
+    return "\n".join(lines) + "\n"
+
+
+def _write_traces(traces: list[Trace], path: Path) -> None:
+    with open(path, "w", newline="") as handle:
+        writer = csv.writer(handle)
+        columns = ["t", "h", "hdot", "v_ref", "tilt", "engaged", "contact"]
+        writer.writerow(["vehicle", "wave", "strategy", "seed", *columns])
+        for trace in sorted(traces, key=lambda tr: _sort_key(vars(tr.spec))):
+            s = trace.spec
+            for values in zip(*(trace.columns[c] for c in columns), strict=True):
+                writer.writerow([s.vehicle, s.wave, s.strategy, s.seed, *(f"{v:.6g}" for v in values)])
+
+
+def evaluate(config: RootConfig, ctx: Any) -> None:
+    """The `evaluate` stage: run the grid into ctx.run_dir, then log the summary and the folder to MLflow."""
+    vehicles, waves = cell_configs(config, list(getattr(ctx, "overrides", [])))
+    out = Path(ctx.run_dir)
+    rows, traces, wall = run_grid(config, vehicles, waves, out, ctx.console)
+    wave_names = [w.name for w in waves]
+    vehicle_names = [v.name for v in vehicles]
+    cells = summarise(rows, config)
+    simulated = sum(r["time_to_touchdown"] if r["landed"] else config.eval.time_limit_s for r in rows)
+    summary = {
+        "seeds": config.eval.seeds,
+        "master_seed": config.seed,
+        "vehicles": vehicle_names,
+        "waves": wave_names,
+        "strategies": list(config.eval.strategies),
+        "success_threshold": config.eval.success_threshold,
+        "episodes": len(rows),
+        "wall_s": wall,
+        "simulated_s": simulated,
+        "sim_s_per_wall_s": simulated / wall if wall > 0 else None,
+        "cells": cells,
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    (out / "table.md").write_text(table_markdown(cells, wave_names, vehicle_names, config.eval.success_threshold))
+    figures.stacked_bins(cells, wave_names, out / "theta_td_bins.png")
+    figures.cdf(rows, wave_names, config.eval.success_threshold, out / "theta_td_cdf.png")
+    if traces:
+        _write_traces(traces, out / "traces.csv")
+        shown = [t for t in traces if t.spec.strategy == "wavelander"] or traces
+        figures.policy_behaviour(
+            shown[: max(1, min(3, len(shown)))], config.eval.success_threshold, out / "policy_behaviour.png"
+        )
+    ctx.console.print(f"[bold]eval[/] {len(rows)} episodes in {wall:.1f} s ({simulated / max(wall, 1e-9):.0f} sim-s/s)")
+    ctx.console.print((out / "table.md").read_text())
+    metrics = {"wall_s": wall, "sim_s_per_wall_s": summary["sim_s_per_wall_s"] or 0.0}
+    for cell in cells:
+        prefix = f"{cell['vehicle']}.{cell['wave']}.{cell['strategy']}"
+        metrics[f"{prefix}.success_rate"] = cell["success_rate"]
+        median = cell["theta_td_percentiles"]["50"]
+        if median is not None:
+            metrics[f"{prefix}.theta_td_median"] = median
+        if "mcnemar_vs_constant" in cell:
+            metrics[f"{prefix}.mcnemar_p"] = cell["mcnemar_vs_constant"]["p_value"]
+    ctx.log_params(
+        {
+            "eval.seeds": config.eval.seeds,
+            "eval.vehicles": ",".join(vehicle_names),
+            "eval.waves": ",".join(wave_names),
+            "eval.strategies": ",".join(config.eval.strategies),
+        }
+    )
+    ctx.log_metrics(metrics)
+    for name in (
+        "episodes.csv",
+        "summary.json",
+        "table.md",
+        "theta_td_bins.png",
+        "theta_td_cdf.png",
+        "traces.csv",
+        "policy_behaviour.png",
+    ):
+        if (out / name).exists():
+            ctx.log_artifact(out / name)
