@@ -157,9 +157,16 @@ def ablate(
 
 
 @app.command()
-def reproduce(overrides: Overrides = None, dry_run: DryRun = False) -> None:
-    """Reproduce the paper's table with the shipped policy."""
-    _dispatch("reproduce", overrides or [], dry_run)
+def reproduce(
+    overrides: Overrides = None,
+    seeds: Annotated[int | None, typer.Option(min=1, help="Paired seeds per cell (paper: 100).")] = None,
+    policy: Annotated[Path | None, typer.Option(help="Exported policy.pt (default: the shipped policy).")] = None,
+    dry_run: DryRun = False,
+) -> None:
+    """Reproduce the paper's Table II with the shipped policy: both vehicles x 30/40/60 deg x 100 paired seeds."""
+    extra = [f"eval.seeds={seeds}"] if seeds is not None else []
+    extra += [f"eval.policy={policy}"] if policy is not None else []
+    _dispatch("reproduce", extra + (overrides or []), dry_run)
 
 
 @app.command()

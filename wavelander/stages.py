@@ -65,10 +65,12 @@ def stage_overrides(name: str, overrides: list[str]) -> list[str]:
     """Stage-specific defaults placed before the user's overrides (which still win).
 
     train composes the training wave distribution unless a wave is given, and the CPU PPO preset on a machine
-    without CUDA unless a ppo preset is given.
+    without CUDA unless a ppo preset is given; reproduce composes the paper's grid with three traced seeds.
     """
     given = {o.split("=", 1)[0] for o in overrides if "=" in o}
     defaults: list[str] = []
+    if name == "reproduce" and "eval" not in given:
+        defaults += ["eval=paper", "eval.traces=3"]
     if name == "train":
         if "wave" not in given:
             defaults.append("wave=train")

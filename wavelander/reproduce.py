@@ -1,0 +1,116 @@
+"""`wavelander reproduce`: the paper's grid with the shipped policy, side by side with the paper's Table II.
+
+It runs the evaluation stage's grid (both vehicles x 30/40/60 deg x WaveLander and constant descent x paired
+seeds) inside its own run context, then writes reproduction.md: measured success with Wilson intervals next to
+the paper's numbers, each method's margin over constant descent next to the paper's margin, and the paired test.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from typing import Any
+
+from wavelander.config.root import RootConfig
+from wavelander.evaluation.stage import evaluate
+from wavelander.policies import shipped_policy
+from wavelander.run_context import RunContext
+
+PAPER_TABLE: dict[tuple[str, str], dict[str, float]] = {
+    ("constant", "cf2"): {"30deg": 0.33, "40deg": 0.14, "60deg": 0.08},
+    ("constant", "x2"): {"30deg": 0.27, "40deg": 0.21, "60deg": 0.05},
+    ("wavelander", "cf2"): {"30deg": 0.66, "40deg": 0.60, "60deg": 0.39},
+    ("wavelander", "x2"): {"30deg": 0.76, "40deg": 0.54, "60deg": 0.30},
+}
+"""The paper's Table II: success (theta_td <= 0.10 rad) per (method, vehicle) and bound."""
+
+
+def _cell(cells: list[dict[str, Any]], strategy: str, vehicle: str, wave: str) -> dict[str, Any] | None:
+    return next((c for c in cells if (c["strategy"], c["vehicle"], c["wave"]) == (strategy, vehicle, wave)), None)
+
+
+def comparison(summary: dict[str, Any]) -> list[dict[str, Any]]:
+    """One row per (vehicle, wave): measured and paper success of both methods, margins, the paired p-value."""
+    rows = []
+    for vehicle in summary["vehicles"]:
+        for wave in summary["waves"]:
+            ours, base = (
+                _cell(summary["cells"], "wavelander", vehicle, wave),
+                _cell(summary["cells"], "constant", vehicle, wave),
+            )
+            if ours is None or base is None:
+                continue
+            paper_ours = PAPER_TABLE.get(("wavelander", vehicle), {}).get(wave)
+            paper_base = PAPER_TABLE.get(("constant", vehicle), {}).get(wave)
+            margin = ours["success_rate"] - base["success_rate"]
+            paper_margin = None if paper_ours is None or paper_base is None else paper_ours - paper_base
+            test = ours.get("mcnemar_vs_constant", {})
+            rows.append(
+                {
+                    "vehicle": vehicle,
+                    "wave": wave,
+                    "wavelander": ours["success_rate"],
+                    "wavelander_ci95": ours["success_ci95"],
+                    "constant": base["success_rate"],
+                    "constant_ci95": base["success_ci95"],
+                    "paper_wavelander": paper_ours,
+                    "paper_constant": paper_base,
+                    "margin": margin,
+                    "paper_margin": paper_margin,
+                    "mcnemar_p": test.get("p_value"),
+                    "beats_constant": margin > 0 and test.get("p_value", 1.0) < 0.05,
+                    "margin_at_least_papers": paper_margin is not None and margin >= paper_margin,
+                }
+            )
+    return rows
+
+
+def _pct(value: float | None) -> str:
+    return "-" if value is None else f"{100 * value:.0f}%"
+
+
+def reproduction_markdown(rows: list[dict[str, Any]], summary: dict[str, Any], policy: str) -> str:
+    """The measured table against the paper's, with what each column means."""
+    lines = [
+        f"# Reproduction of the paper's Table II ({summary['seeds']} paired seeds per cell)",
+        "",
+        f"Policy: `{policy}`. Success: first gear-pad contact with theta_td <= {summary['success_threshold']:.2f} rad. "
+        "Brackets: Wilson 95 % interval. Margin: WaveLander minus constant descent on the same seeds. "
+        "p: exact paired McNemar test against constant descent.",
+        "",
+        "| vehicle | bound | constant (ours) | constant (paper) | WaveLander (ours) | WaveLander (paper) "
+        "| margin (ours) | margin (paper) | p |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        paper_margin = "-" if r["paper_margin"] is None else f"{100 * r['paper_margin']:+.0f} pts"
+        p_value = "-" if r["mcnemar_p"] is None else f"{r['mcnemar_p']:.2g}"
+        constant = f"{_pct(r['constant'])} [{_pct(r['constant_ci95'][0])}, {_pct(r['constant_ci95'][1])}]"
+        ours = f"{_pct(r['wavelander'])} [{_pct(r['wavelander_ci95'][0])}, {_pct(r['wavelander_ci95'][1])}]"
+        lines.append(
+            f"| {r['vehicle'].upper()} | {r['wave']} | {constant} | {_pct(r['paper_constant'])} | {ours} "
+            f"| {_pct(r['paper_wavelander'])} | {100 * r['margin']:+.0f} pts | {paper_margin} | {p_value} |"
+        )
+    beats = sum(r["beats_constant"] for r in rows)
+    at_least = sum(r["margin_at_least_papers"] for r in rows)
+    lines += [
+        "",
+        f"WaveLander beats constant descent with p < 0.05 in {beats} of {len(rows)} cells; its margin is at least "
+        f"the paper's in {at_least} of {len(rows)}. Grid: {summary['episodes']} episodes in {summary['wall_s']:.1f} s.",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def reproduce(config: RootConfig, ctx: RunContext) -> None:
+    """Run the grid with the shipped policy (or --policy) and write reproduction.md and reproduction.json."""
+    policy = config.eval.policy or str(shipped_policy())
+    config = dataclasses.replace(config, eval=dataclasses.replace(config.eval, policy=policy))
+    evaluate(config, ctx)
+    summary = json.loads((ctx.run_dir / "summary.json").read_text())
+    rows = comparison(summary)
+    (ctx.run_dir / "reproduction.json").write_text(json.dumps(rows, indent=2))
+    (ctx.run_dir / "reproduction.md").write_text(reproduction_markdown(rows, summary, policy))
+    ctx.console.print((ctx.run_dir / "reproduction.md").read_text())
+    ctx.log_metrics({f"{r['vehicle']}.{r['wave']}.margin": r["margin"] for r in rows})
+    ctx.log_artifact(ctx.run_dir / "reproduction.md")
+    ctx.log_artifact(ctx.run_dir / "reproduction.json")
