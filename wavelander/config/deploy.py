@@ -1,0 +1,119 @@
+"""Schema of the deployment path: the MAVLink offboard node, the MAVLink-in-the-loop endpoint and video."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from wavelander.config.fields import bounded
+
+
+@dataclass
+class MavlinkSimConfig:
+    """`wavelander sim-mavlink`: our MuJoCo vehicle behind a MAVLink endpoint (not ArduPilot or PX4 SITL)."""
+
+    connect: str = "udpout:127.0.0.1:14540"
+    """Where the endpoint sends; the node listens there (udpin) and answers to the endpoint's address."""
+    autopilot: str = "ardupilot"
+    """Which autopilot the endpoint pretends to be in HEARTBEAT and mode handling: 'ardupilot' or 'px4'."""
+    position_rate_hz: float = bounded(50.0, gt=0.0)
+    """LOCAL_POSITION_NED rate (ArduPilot's and PX4's usual offboard stream rates are 10-50 Hz)."""
+    attitude_rate_hz: float = bounded(50.0, gt=0.0)
+    """ATTITUDE rate."""
+    tag_rate_hz: float = bounded(30.0, gt=0.0)
+    """LANDING_TARGET rate: the tag estimate a camera process would publish (a 30 fps camera)."""
+    latency_s: float = bounded(0.0, ge=0.0)
+    """One-way delay added to every message in both directions."""
+    loss: float = bounded(0.0, ge=0.0, lt=1.0)
+    """Probability of dropping each message, in both directions."""
+    setpoint_timeout_s: float = bounded(0.5, gt=0.0)
+    """With no valid setpoint for this long the vehicle holds (zero velocity), as PX4's offboard loss does."""
+    tag_noise_m: float = bounded(0.0, ge=0.0)
+    """Standard deviation of the published tag position, per axis, in metres."""
+    tag_noise_rad: float = bounded(0.0, ge=0.0)
+    """Standard deviation of the published tag orientation, per axis, in radians."""
+    tag_dropout_after_s: float | None = None
+    """Stop publishing the tag after this many seconds (fault injection); None: never."""
+    link_dropout_after_s: float | None = None
+    """Stop sending anything after this many seconds (fault injection); None: never."""
+    refuse_mode: bool = False
+    """Deny the mode change (fault injection)."""
+    refuse_arm: bool = False
+    """Deny arming (fault injection)."""
+    start_armed: bool = True
+    """Start hovering and armed, as a vehicle handed over to the landing node would be."""
+    init_height_m: float = bounded(1.2, gt=0.0)
+    """Initial gear-to-pad height."""
+    init_offset_m: list[float] = field(default_factory=lambda: [0.15, -0.1])
+    """Initial horizontal offset of the vehicle from the pad centre (east, north), in metres."""
+    duration_s: float = bounded(60.0, gt=0.0)
+    """Serve at most this long."""
+    wave_seed: int = bounded(0, ge=0)
+    """Episode index of the pad motion under the run's master seed (wave.episode_rngs)."""
+
+    def check(self) -> tuple[list[str], str] | None:
+        """The autopilot flavour must be one the endpoint imitates."""
+        if self.autopilot not in ("ardupilot", "px4"):
+            return ["autopilot"], f"'{self.autopilot}' is not one of ardupilot, px4"
+        if len(self.init_offset_m) != 2:
+            return ["init_offset_m"], "need 2 numbers (east, north)"
+        return None
+
+
+@dataclass
+class DeployConfig:
+    """`wavelander fly`: the offboard node that runs an exported policy above a MAVLink autopilot."""
+
+    connect: str = "udpin:127.0.0.1:14540"
+    """pymavlink connection string: udpin:HOST:PORT (SITL, companion), tcp:HOST:PORT, /dev/ttyACM0 (serial)."""
+    policy: str | None = None
+    """Exported TorchScript policy (policy.pt or its folder); None picks the newest under output_dir."""
+    autopilot: str = "auto"
+    """'auto' (from the HEARTBEAT), 'ardupilot' (GUIDED mode) or 'px4' (OFFBOARD mode)."""
+    arm: bool = False
+    """Arm the vehicle if it is disarmed; False refuses to fly a disarmed vehicle."""
+    failsafe: str = "climb"
+    """What to command when the estimate or the link goes stale: 'climb' (away from the deck) or 'hold'."""
+    climb_speed_mps: float = bounded(0.3, gt=0.0)
+    """Upward speed of the 'climb' failsafe."""
+    link_timeout_s: float = bounded(1.5, gt=0.0)
+    """The link is lost when nothing at all arrived for this long (HEARTBEAT comes at 1 Hz)."""
+    state_timeout_s: float = bounded(0.25, gt=0.0)
+    """LOCAL_POSITION_NED or ATTITUDE older than this is stale."""
+    tag_timeout_s: float = bounded(0.25, gt=0.0)
+    """A tag estimate older than this is stale."""
+    filter_alpha: float = bounded(0.6, gt=0.0, le=1.0)
+    """Low-pass coefficient of the pad-state filter per tag measurement (1 = unfiltered)."""
+    tag_period_s: float = bounded(1 / 30, gt=0.0)
+    """Nominal tag measurement period, used to state the filter lag."""
+    warmup_measurements: int = bounded(3, ge=2)
+    """Tag measurements needed after (re)acquisition before the policy may command descent."""
+    gear_offset_m: list[float] | None = None
+    """p_body->gear (FLU body frame, metres); None: the lowest landing-gear point of the composed vehicle model."""
+    camera_position_m: list[float] = field(default_factory=lambda: [0.0, 0.0, -0.01])
+    """P_body->cam: camera centre in the body frame (FLU), metres."""
+    camera_rotation: list[float] = field(default_factory=lambda: [0.0, -1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, -1.0])
+    """R_body_cam row-major (camera x right, y down, z optical); default: looking down, image top to the nose."""
+    tag_id: int = bounded(0, ge=0)
+    """tag36h11 id on the pad."""
+    tag_size_m: float = bounded(0.2, gt=0.0)
+    """Edge of the tag's black square, in metres."""
+    heartbeat_timeout_s: float = bounded(5.0, gt=0.0)
+    """Wait this long for the autopilot's first HEARTBEAT."""
+    command_timeout_s: float = bounded(3.0, gt=0.0)
+    """Wait this long for a COMMAND_ACK (and the mode in HEARTBEAT) before giving up."""
+    max_duration_s: float = bounded(120.0, gt=0.0)
+    """Stop (holding) after this long without touchdown."""
+    sim: MavlinkSimConfig = field(default_factory=MavlinkSimConfig)
+    """The MAVLink-in-the-loop endpoint."""
+
+    def check(self) -> tuple[list[str], str] | None:
+        """Enumerated options and vector sizes."""
+        if self.autopilot not in ("auto", "ardupilot", "px4"):
+            return ["autopilot"], f"'{self.autopilot}' is not one of auto, ardupilot, px4"
+        if self.failsafe not in ("climb", "hold"):
+            return ["failsafe"], f"'{self.failsafe}' is not one of climb, hold"
+        if len(self.camera_position_m) != 3 or len(self.camera_rotation) != 9:
+            return ["camera_position_m", "camera_rotation"], "need 3 and 9 numbers"
+        if self.gear_offset_m is not None and len(self.gear_offset_m) != 3:
+            return ["gear_offset_m"], "need 3 numbers"
+        return None
