@@ -60,10 +60,15 @@ def flatten(config: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
     return flat
 
 
+PLACEMENT_KEYS = ("output_dir", "tracking.", "run_name")
+"""Override keys that say where a run is logged, not what it is; left out of run names."""
+
+
 def run_label(stage: str, overrides: list[str] | tuple[str, ...]) -> str:
     """A run name that says what makes the run unique: the stage and its overrides."""
-    parts = [re.sub(r"[^A-Za-z0-9.=_-]+", "", o.replace("/", "_"))[:40] for o in overrides]
-    return "_".join([stage, *[p for p in parts if p]])[:120]
+    kept = [o for o in overrides if not o.startswith(PLACEMENT_KEYS)]
+    parts = [re.sub(r"[^A-Za-z0-9.=_-]+", "", o.replace("/", "_"))[:40] for o in kept]
+    return "_".join([stage, *[p for p in parts if p]])[:100]
 
 
 def _new_run_dir(root: Path, label: str) -> Path:
