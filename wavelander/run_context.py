@@ -188,5 +188,5 @@ def run_context(
     if config.tracking.enabled and tracker.error is not None:
         raise TrackingError(
             f"results are in {run_dir}, but the MLflow store at {tracker.uri} failed ({tracker.error})",
-            fix="start the tracking server or point tracking.uri / MLFLOW_TRACKING_URI at a reachable store",
+            fix="make the store at tracking.uri / MLFLOW_TRACKING_URI reachable and writable, then re-run",
         )
