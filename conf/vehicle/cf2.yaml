@@ -9,10 +9,11 @@ menagerie_gear: [0.028, 0.028, 0.015, 0.003]
 lateral_kp: 1.5
 lateral_ki: 0.1
 lateral_kd: 0.0
+lateral_feedforward: 1.0
 lateral_integral_max: 0.5
 lateral_speed_max: 0.5
 vel_kp: [4.0, 4.0, 5.0]
-vel_ki: [1.0, 1.0, 2.0]
+vel_ki: [1.0, 1.0, 0.5]
 vel_kd: [0.0, 0.0, 0.0]
 vel_integral_max: 2.0
 att_kr: [400.0, 400.0, 100.0]

@@ -9,10 +9,11 @@ menagerie_gear: [0.10, 0.10, 0.036, 0.01]
 lateral_kp: 1.2
 lateral_ki: 0.1
 lateral_kd: 0.0
+lateral_feedforward: 1.0
 lateral_integral_max: 0.5
 lateral_speed_max: 0.5
 vel_kp: [3.0, 3.0, 4.0]
-vel_ki: [0.8, 0.8, 1.5]
+vel_ki: [0.8, 0.8, 0.5]
 vel_kd: [0.0, 0.0, 0.0]
 vel_integral_max: 2.0
 att_kr: [225.0, 225.0, 64.0]

@@ -35,13 +35,16 @@ class VehicleConfig:
     """SE(2) position PID integral gain (1/s^2)."""
     lateral_kd: float = bounded(0.0, ge=0.0)
     """SE(2) position PID derivative gain on the error rate (dimensionless)."""
+    lateral_feedforward: float = bounded(1.0, ge=0.0)
+    """Fraction of the pad's horizontal velocity added to v_ref_xy (0: the paper's pure PID). The paper's pads do
+    not move laterally, so it only matters for drifting pads, which a PID alone tracks with a lag."""
     lateral_integral_max: float = bounded(0.5, ge=0.0)
     """Anti-windup bound of each lateral position-error integral, in m s."""
     lateral_speed_max: float = bounded(0.5, gt=0.0)
     """Limit of the lateral velocity reference, in m/s."""
     vel_kp: list[float] = bounded([4.0, 4.0, 5.0], ge=0.0)
     """Velocity PID proportional gains x, y, z (1/s); kp_z sets the vertical time constant, about 1/kp_z."""
-    vel_ki: list[float] = bounded([1.0, 1.0, 2.0], ge=0.0)
+    vel_ki: list[float] = bounded([1.0, 1.0, 0.5], ge=0.0)
     """Velocity PID integral gains x, y, z (1/s^2)."""
     vel_kd: list[float] = bounded([0.0, 0.0, 0.0], ge=0.0)
     """Velocity PID derivative gains x, y, z (dimensionless), on the backward-differenced error."""

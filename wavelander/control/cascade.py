@@ -24,6 +24,7 @@ class Gains:
 
     lateral: np.ndarray
     """[3] kp, ki, kd of the SE(2) position PID."""
+    lateral_feedforward: float
     lateral_integral_max: float
     lateral_speed_max: float
     vel_kp: np.ndarray
@@ -39,6 +40,7 @@ class Gains:
     def from_config(cls, cfg: VehicleConfig) -> Gains:
         return cls(
             lateral=np.array([cfg.lateral_kp, cfg.lateral_ki, cfg.lateral_kd]),
+            lateral_feedforward=cfg.lateral_feedforward,
             lateral_integral_max=cfg.lateral_integral_max,
             lateral_speed_max=cfg.lateral_speed_max,
             vel_kp=np.array(cfg.vel_kp, dtype=float),
@@ -53,11 +55,12 @@ class Gains:
 
 
 def lateral_velocity_reference(
-    error: np.ndarray, error_rate: np.ndarray, integral: np.ndarray, gains: Gains
+    error: np.ndarray, error_rate: np.ndarray, integral: np.ndarray, target_velocity: np.ndarray, gains: Gains
 ) -> np.ndarray:
-    """SE(2) PID v_ref_xy = Kp e + Ki int(e) + Kd de/dt [B, 2], its norm limited to lateral_speed_max."""
+    """SE(2) PID v_ref_xy = Kp e + Ki int(e) + Kd de/dt (+ the pad's own velocity, scaled by
+    lateral_feedforward) [B, 2], its norm limited to lateral_speed_max."""
     kp, ki, kd = gains.lateral
-    v = kp * error + ki * integral + kd * error_rate
+    v = kp * error + ki * integral + kd * error_rate + gains.lateral_feedforward * target_velocity
     norm = np.sqrt(v[:, 0] ** 2 + v[:, 1] ** 2)
     scale = np.minimum(1.0, gains.lateral_speed_max / np.maximum(norm, 1e-12))
     return v * scale[:, None]
@@ -172,7 +175,7 @@ class CascadedController:
         self.lateral_integral = np.clip(
             self.lateral_integral + error_xy * dt, -g.lateral_integral_max, g.lateral_integral_max
         )
-        v_xy = lateral_velocity_reference(error_xy, target_vxy - velocity[:, :2], self.lateral_integral, g)
+        v_xy = lateral_velocity_reference(error_xy, target_vxy - velocity[:, :2], self.lateral_integral, target_vxy, g)
         v_ref = np.concatenate([v_xy, v_ref_z[:, None]], axis=1)
         error_v = v_ref - velocity
         self.vel_integral = np.clip(

@@ -44,6 +44,7 @@ EPISODE_FIELDS = (
     "time_to_touchdown",
     "align_time",
     "max_pad_tilt",
+    "max_body_tilt",
     "retreats",
 )
 """Columns of episodes.csv, in order."""
@@ -181,6 +182,7 @@ class EpisodeBatch:
         self.going_up = np.zeros(n, dtype=bool)
         self.retreats = np.zeros(n, dtype=int)
         self.max_tilt = np.zeros(n)
+        self.max_body_tilt = np.zeros(n)
         self.done = np.zeros(n, dtype=bool)
         self.controller = CascadedController(vehicle, Gains.from_config(vehicle_cfg), n, e.physics_dt)
         self.scene = BatchScene(vehicle, n, e.pad_half_size_m, e.pad_thickness_m, e.physics_dt)
@@ -216,6 +218,7 @@ class EpisodeBatch:
             "going_up",
             "retreats",
             "max_tilt",
+            "max_body_tilt",
             "done",
         ):
             setattr(self, name, getattr(self, name)[mask])
@@ -269,6 +272,7 @@ def simulate(
         hdot = gear_velocity[:, 2] - heave_rate
         tilt = tilt_from_quat(pad_quat)
         batch.max_tilt = np.maximum(batch.max_tilt, tilt)
+        batch.max_body_tilt = np.maximum(batch.max_body_tilt, np.arccos(np.clip(rotation[:, 2, 2], -1.0, 1.0)))
         touching = sphere_contacts(
             position, rotation, pad_position, pad_rotation, vehicle, e.pad_half_size_m, e.pad_thickness_m
         )
@@ -299,6 +303,7 @@ def simulate(
                         "time_to_touchdown": t if ok else nan,
                         "align_time": float(batch.align_time[i]),
                         "max_pad_tilt": float(batch.max_tilt[i]),
+                        "max_body_tilt": float(batch.max_body_tilt[i]),
                         "retreats": int(batch.retreats[i]),
                     }
                 )

@@ -1,0 +1,82 @@
+"""The batched scene: xfrc wrench equals the MJCF's site actuators; the contact geometry equals MuJoCo's."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from wavelander.attitude import quat_from_roll_pitch
+from wavelander.config import compose
+from wavelander.sim.contact import sphere_contacts
+from wavelander.sim.rotation import quat_to_mat
+from wavelander.sim.scene import BatchScene, contact_scene
+from wavelander.sim.vehicle import load_vehicle, vehicle_spec
+
+DT = 0.002
+
+
+@pytest.mark.parametrize("name", ["cf2", "x2"])
+def test_batched_wrench_reproduces_the_site_actuators(name: str) -> None:
+    cfg = compose([f"vehicle={name}"])
+    vehicle = load_vehicle(cfg.vehicle, DT)
+    model = contact_scene(vehicle_spec(cfg.vehicle, DT), 0.5, 0.05)
+    data = mujoco.MjData(model)
+    data.qpos[:7] = [0.1, -0.2, 5.0, 1, 0, 0, 0]
+    data.mocap_pos[0] = [0, 0, -10]
+    scene = BatchScene(vehicle, 3, 0.5, 0.05, DT)
+    scene.set_state(np.tile(data.qpos[:7], (3, 1)), np.zeros((3, 6)))
+    rng = np.random.default_rng(0)
+    hover = vehicle.mass * 9.81 / 4
+    for _ in range(400):
+        ctrl = np.clip(hover + rng.normal(0, 0.05 * hover, 4), vehicle.ctrl_min, vehicle.ctrl_max)
+        data.ctrl[:] = ctrl
+        mujoco.mj_step(model, data)
+        _, rotation, _, _ = scene.state()
+        scene.apply(np.tile(ctrl, (3, 1)), rotation)
+        scene.step()
+    assert np.abs(data.qvel[:6]).max() > 0.01, "the random commands move the vehicle"
+    np.testing.assert_allclose(scene.qpos[0], data.qpos[:7], atol=1e-9)
+    np.testing.assert_allclose(scene.qvel[0], data.qvel[:6], atol=1e-8)
+    np.testing.assert_array_equal(scene.qpos[0], scene.qpos[2])  # episodes in one batch are independent copies
+
+
+@pytest.mark.parametrize("name", ["cf2", "x2"])
+def test_contact_geometry_agrees_with_mujoco(name: str) -> None:
+    cfg = compose([f"vehicle={name}"])
+    vehicle = load_vehicle(cfg.vehicle, DT)
+    model = contact_scene(vehicle_spec(cfg.vehicle, DT), 0.5, 0.05)
+    data = mujoco.MjData(model)
+    pad_geom = model.body("pad").geomadr[0]
+    rng = np.random.default_rng(1)
+    agree, touching = 0, 0
+    for _ in range(400):
+        roll, pitch = rng.uniform(-0.6, 0.6, 2)
+        pad_quat = quat_from_roll_pitch(np.array(roll), np.array(pitch))
+        body_quat = quat_from_roll_pitch(*rng.uniform(-0.3, 0.3, 2))
+        position = np.array([*rng.uniform(-0.55, 0.55, 2), rng.uniform(-0.05, 0.35)])
+        data.qpos[:7] = [*position, *body_quat]
+        data.mocap_pos[0] = [0, 0, 0]
+        data.mocap_quat[0] = pad_quat
+        mujoco.mj_forward(model, data)
+        theirs = set()
+        for c in data.contact[: data.ncon]:
+            other = c.geom2 if c.geom1 == pad_geom else c.geom1
+            if pad_geom in (c.geom1, c.geom2):
+                theirs.add(model.geom(other).name)
+        mine = sphere_contacts(
+            position[None],
+            quat_to_mat(body_quat)[None],
+            np.zeros((1, 3)),
+            quat_to_mat(pad_quat)[None],
+            vehicle,
+            0.5,
+            0.05,
+        )[0]
+        names = [model.geom(g).name for g in range(model.ngeom) if model.geom(g).name.startswith(("gear_", "hull_"))]
+        order = sorted(names, key=lambda n: not n.startswith("gear_"))
+        ours = {order[s] for s in np.flatnonzero(mine)}
+        agree += ours == theirs
+        touching += bool(theirs)
+    assert touching > 40, "the sample must include many contacts"
+    assert agree == 400

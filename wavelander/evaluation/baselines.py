@@ -1,0 +1,307 @@
+"""Stronger vertical baselines than constant descent (issue 7): wait-for-calm, predictive timing, and the oracle.
+
+- `wait_calm`: threshold switching on the observed tilt and tilt rate (what the paper's reward avoids).
+- `predictive`: the model-based line of work (predict the quiet window, commit to it) with the observation alone:
+  a greedy multisine least-squares fit of the tilt^2 history (tilt^2 = roll^2 + pitch^2 of multisines is itself a
+  multisine, at the sums and differences of the pad's frequencies), extrapolated to find the next calm window; the
+  final descent is timed to arrive inside it.
+- `oracle`: not deployable; it reads the pad's future motion (PadFuture) and plans the reachable touchdown instant
+  with the lowest tilt under the same +-command limit, re-planning as it goes. It bounds what any vertical
+  strategy on this interface could achieve.
+
+The predictor and the planner are pure functions of arrays; the strategy classes only keep per-row state.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from wavelander.config import RootConfig
+from wavelander.evaluation.strategies import Strategy, register
+
+
+def wait_calm_command(obs: np.ndarray, cfg: Any, limit: float) -> np.ndarray:
+    """v_ref_z [m] from observations [m, 4]: descend while calm or high, hold (or climb) near a tilted pad."""
+    h, tilt, rate = obs[:, 0], obs[:, 2], obs[:, 3]
+    calm = (tilt <= cfg.tilt_max) & (np.abs(rate) <= cfg.tilt_rate_max)
+    v = np.where(calm | (h > cfg.hold_height), -cfg.descent_speed, 0.0)
+    v = np.where(~calm & (h < cfg.climb_height), cfg.climb_speed, v)
+    return np.clip(v, -limit, limit)
+
+
+@register
+class WaitCalm(Strategy):
+    """Threshold switching: descend while tilt and tilt rate are under thresholds, hold or climb otherwise."""
+
+    name = "wait_calm"
+
+    def command(self, rows: np.ndarray, obs: np.ndarray) -> np.ndarray:
+        return wait_calm_command(obs, self.config.eval.wait_calm, self.config.env.action_clip)
+
+
+@dataclass(frozen=True)
+class MultisineFit:
+    """y(t) ~ offset + sum_m a_m cos(2 pi f_m t) + b_m sin(2 pi f_m t), t in seconds from the first sample."""
+
+    freq: np.ndarray
+    """[M] frequencies in Hz."""
+    coef: np.ndarray
+    """[1 + 2M] offset, then the cos and sin coefficients."""
+
+    def __call__(self, t: np.ndarray) -> np.ndarray:
+        angle = 2 * np.pi * np.asarray(t)[:, None] * self.freq[None, :]
+        return (
+            self.coef[0]
+            + np.cos(angle) @ self.coef[1 : 1 + len(self.freq)]
+            + np.sin(angle) @ self.coef[1 + len(self.freq) :]
+        )
+
+
+def _design(t: np.ndarray, freq: np.ndarray) -> np.ndarray:
+    angle = 2 * np.pi * t[:, None] * freq[None, :]
+    return np.concatenate([np.ones((len(t), 1)), np.cos(angle), np.sin(angle)], axis=1)
+
+
+def fit_multisine(y: np.ndarray, dt: float, components: int, max_freq_hz: float) -> MultisineFit:
+    """Greedy least-squares multisine fit of samples y [N] spaced dt.
+
+    Each round picks the peak of the residual's Hann-windowed, 8x zero-padded periodogram (refined by a parabola
+    through the three top bins), then refits every amplitude jointly; a frequency below one cycle per window is
+    not resolvable and is left to the offset.
+    """
+    n = len(y)
+    t = np.arange(n) * dt
+    size = 1 << int(np.ceil(np.log2(8 * n)))
+    grid = np.fft.rfftfreq(size, dt)
+    usable = (grid >= 1.0 / (n * dt)) & (grid <= max_freq_hz)
+    window = np.hanning(n)
+    freq = np.zeros(0)
+    coef = np.array([y.mean()])
+    residual = y - coef[0]
+    for _ in range(components):
+        power = np.abs(np.fft.rfft(residual * window, size)) ** 2
+        power[~usable] = 0.0
+        k = int(np.argmax(power))
+        if power[k] <= 0.0:
+            break
+        shift = 0.0
+        if 0 < k < len(power) - 1 and usable[k - 1] and usable[k + 1]:
+            a, b, c = np.log(power[k - 1 : k + 2] + 1e-300)
+            shift = 0.5 * (a - c) / (a - 2 * b + c) if a - 2 * b + c < 0 else 0.0
+        freq = np.append(freq, grid[k] + shift * (grid[1] - grid[0]))
+        design = _design(t, freq)
+        coef = np.linalg.lstsq(design, y, rcond=None)[0]
+        residual = y - design @ coef
+    return MultisineFit(freq=freq, coef=coef)
+
+
+def predict_tilt(history: np.ndarray, dt: float, cfg: Any) -> np.ndarray:
+    """Predicted tilt [H] over the next horizon_s (samples dt, dt, 2 dt, ...) from the tilt history [N].
+
+    The fit is of tilt^2 (a multisine when roll and pitch are); the prediction is its square root, clipped at 0.
+    """
+    fit = fit_multisine(history**2, dt, cfg.components, cfg.max_freq_hz)
+    ahead = len(history) - 1 + np.arange(1, round(cfg.horizon_s / dt) + 1)
+    return np.sqrt(np.maximum(fit(ahead * dt), 0.0))
+
+
+def first_calm_window(tilt: np.ndarray, dt: float, calm_tilt: float, min_window_s: float, earliest_s: float = 0.0):
+    """(start, end) in seconds from now of the first run of samples tilt[j] (at (j + 1) dt) <= calm_tilt lasting at
+    least min_window_s and ending after earliest_s (its start clipped to earliest_s); None if there is none."""
+    calm = np.concatenate([[False], tilt <= calm_tilt, [False]])
+    edges = np.flatnonzero(np.diff(calm.astype(int)))
+    for first, stop in zip(edges[::2], edges[1::2], strict=True):
+        start, end = (first + 1) * dt, stop * dt
+        start = max(start, earliest_s)
+        if end - start >= min_window_s - 1e-9:
+            return start, end
+    return None
+
+
+def descent_time(h: float, speed: float, tau: float) -> float:
+    """Time (s) to descend h metres from rest at a commanded speed through a first-order lag tau."""
+    return h / speed + tau
+
+
+@register
+class Predictive(Strategy):
+    """Model-based timing from the observed tilt only: hold at an approach height, predict the next calm window,
+    start the committed final descent so as to arrive inside it."""
+
+    name = "predictive"
+
+    def __init__(self, config: RootConfig, n: int, shared: Any = None) -> None:
+        super().__init__(config, n)
+        self.cfg = config.eval.predictive
+        self.dt = config.control_dt
+        self.keep_samples = round(self.cfg.history_s / self.dt)
+        self.history = np.zeros((n, self.keep_samples))
+        self.count = np.zeros(n, dtype=int)
+        self.next_plan = np.zeros(n, dtype=int)
+        self.go_at = np.full(n, -1, dtype=int)
+        self.committed = np.zeros(n, dtype=bool)
+
+    def engage(self, rows: np.ndarray) -> None:
+        self.history[rows] = 0.0
+        self.count[rows] = 0
+        self.next_plan[rows] = round(self.cfg.min_history_s / self.dt)
+        self.go_at[rows] = -1
+        self.committed[rows] = False
+
+    def keep(self, mask: np.ndarray) -> None:
+        super().keep(mask)
+        for name in ("history", "count", "next_plan", "go_at", "committed"):
+            setattr(self, name, getattr(self, name)[mask])
+
+    def command(self, rows: np.ndarray, obs: np.ndarray) -> np.ndarray:
+        c = self.cfg
+        self.history[rows] = np.roll(self.history[rows], -1, axis=1)
+        self.history[rows, -1] = obs[:, 2]
+        self.count[rows] += 1
+        for j, row in enumerate(rows):
+            if self.committed[row] or self.count[row] < self.next_plan[row]:
+                continue
+            self.next_plan[row] = self.count[row] + max(1, round(c.replan_s / self.dt))
+            samples = self.history[row, -min(self.count[row], self.keep_samples) :]
+            lead = descent_time(max(obs[j, 0], 0.0), c.final_speed, c.response_tau_s)
+            window = first_calm_window(predict_tilt(samples, self.dt, c), self.dt, c.calm_tilt, c.min_window_s, lead)
+            if window is not None:
+                arrive = window[0] + min(0.5 * (window[1] - window[0]), 0.5)
+                self.go_at[row] = self.count[row] + round((arrive - lead) / self.dt)
+        self.committed[rows] |= (self.go_at[rows] >= 0) & (self.count[rows] >= self.go_at[rows])
+        hold = np.clip(2.0 * (c.approach_height - obs[:, 0]), -c.approach_speed, c.approach_speed)
+        v = np.where(self.committed[rows], -c.final_speed, hold)
+        limit = self.config.env.action_clip
+        return np.clip(v, -limit, limit)
+
+
+@dataclass(frozen=True)
+class TouchdownPlan:
+    """The planner's choice: touchdown index k (time k dt from now; -1 if none is reachable) and v_ref_z now."""
+
+    index: int
+    command: float
+    score: float
+
+
+def response(w: float, v: np.ndarray, t: np.ndarray, tau: float) -> np.ndarray:
+    """Height change [.., len(t)] of a first-order vertical response (velocity w now, constant command v) at t."""
+    lag = tau * (1.0 - np.exp(-t / tau)) if tau > 0 else np.zeros_like(t)
+    return v[..., None] * (t - lag) + w * lag
+
+
+def command_to_reach(rise: np.ndarray, w: float, t: np.ndarray, tau: float) -> np.ndarray:
+    """Constant command that moves the vehicle by `rise` metres in t seconds (first-order response, velocity w)."""
+    lag = tau * (1.0 - np.exp(-t / tau)) if tau > 0 else np.zeros_like(t)
+    return (rise - w * lag) / np.maximum(t - lag, 1e-9)
+
+
+def plan_touchdown(
+    tilt: np.ndarray,
+    heave: np.ndarray,
+    dt: float,
+    h: float,
+    w: float,
+    tau: float,
+    limit: float,
+    slack_steps: int = 0,
+    tie_tol: float = 0.0,
+) -> TouchdownPlan:
+    """The reachable touchdown instant with the lowest pad tilt, and the constant command that reaches it.
+
+    tilt, heave [K + 1]: the pad's future tilt (rad) and heave (m) at t = 0, dt, ..., K dt; h: gear height above
+    the pad now; w: the vehicle's vertical velocity (world) now; tau: first-order response time constant.
+    Instant k is reachable when the constant command hitting the pad at k dt lies within +-limit and keeps the
+    vehicle above the pad at every earlier instant. Score: worst tilt within +-slack_steps of k; among scores within
+    tie_tol of the best, the earliest wins.
+    """
+    k_max = len(tilt) - 1
+    t = dt * np.arange(1, k_max + 1)
+    z0 = heave[0] + h
+    v = command_to_reach(heave[1:] - z0, w, t, tau)
+    path = z0 + response(w, v, t, tau)
+    clear = np.tril(path - heave[None, 1:] > 0.0, k=-1) | np.triu(np.ones((k_max, k_max), dtype=bool))
+    reachable = (np.abs(v) <= limit) & clear.all(axis=1)
+    padded = np.pad(tilt, slack_steps, mode="edge")
+    worst = np.lib.stride_tricks.sliding_window_view(padded, 2 * slack_steps + 1).max(axis=1)[1:]
+    if not reachable.any():
+        return TouchdownPlan(index=-1, command=0.0, score=float("inf"))
+    score = np.where(reachable, worst, np.inf)
+    best = int(np.flatnonzero(score <= score.min() + tie_tol)[0])
+    return TouchdownPlan(index=best + 1, command=float(v[best]), score=float(score[best]))
+
+
+@dataclass
+class PadFuture:
+    """The oracle's hook into the protocol: its rows' pad motion and the current time.
+
+    pose [n, T + 1, 3] (heave, roll, pitch at wave dt), rows in the oracle strategy's own row order; the protocol
+    builds one per episode batch and sets `time` to the simulation time of each control tick before commanding.
+    """
+
+    dt: float
+    pose: np.ndarray
+    time: float = 0.0
+
+
+@register
+class Oracle(Strategy):
+    """Upper bound with knowledge of the pad's future: re-plans the lowest-tilt reachable touchdown instant every
+    replan_s and tracks it in between with the planner's command law."""
+
+    name = "oracle"
+
+    def __init__(self, config: RootConfig, n: int, shared: Any = None) -> None:
+        super().__init__(config, n)
+        if not isinstance(shared, PadFuture):
+            raise TypeError("the oracle needs the protocol's PadFuture hook (see wavelander.evaluation.baselines)")
+        self.future = shared
+        self.cfg = config.eval.oracle
+        self.dt = config.control_dt
+        self.stride = max(1, round(self.dt / shared.dt))
+        self.target = np.full(n, np.inf)
+        self.next_plan = np.zeros(n)
+
+    def engage(self, rows: np.ndarray) -> None:
+        self.target[rows] = np.inf
+        self.next_plan[rows] = -np.inf
+
+    def keep(self, mask: np.ndarray) -> None:
+        super().keep(mask)
+        self.future.pose = self.future.pose[mask]
+        self.target = self.target[mask]
+        self.next_plan = self.next_plan[mask]
+
+    def _series(self, row: int, now: float, steps: int) -> tuple[np.ndarray, np.ndarray, float]:
+        """Future tilt and heave [steps + 1] at the control rate from now, and the heave rate now."""
+        pose = self.future.pose[row]
+        k0 = round(now / self.future.dt)
+        idx = np.minimum(k0 + self.stride * np.arange(steps + 1), pose.shape[0] - 1)
+        tilt = np.hypot(pose[idx, 1], pose[idx, 2])
+        rate = (pose[min(k0 + 1, pose.shape[0] - 1), 0] - pose[k0, 0]) / self.future.dt
+        return tilt, pose[idx, 0], rate
+
+    def command(self, rows: np.ndarray, obs: np.ndarray) -> np.ndarray:
+        c, now, limit = self.cfg, self.future.time, self.config.env.action_clip
+        horizon = round(c.horizon_s / self.dt)
+        out = np.zeros(len(rows))
+        for j, row in enumerate(rows):
+            h, hdot = float(obs[j, 0]), float(obs[j, 1])
+            ahead = self.target[row] - now
+            if now >= self.next_plan[row] or not np.isfinite(ahead) or ahead < 0.5 * self.dt:
+                tilt, heave, rate = self._series(row, now, horizon)
+                plan = plan_touchdown(
+                    tilt, heave, self.dt, h, hdot + rate, c.response_tau_s, limit, round(c.slack_s / self.dt), c.tie_tol
+                )
+                self.next_plan[row] = now + c.replan_s
+                self.target[row] = now + plan.index * self.dt if plan.index > 0 else np.inf
+                out[j] = plan.command
+                continue
+            steps = round(ahead / self.dt)
+            _, heave, rate = self._series(row, now, steps)
+            v = command_to_reach(np.array([heave[-1] - heave[0] - h]), hdot + rate, np.array([ahead]), c.response_tau_s)
+            out[j] = v[0]
+        return np.clip(out, -limit, limit)
