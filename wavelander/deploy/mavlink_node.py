@@ -24,7 +24,7 @@ import numpy as np
 
 from wavelander.attitude import tilt_from_quat
 from wavelander.config.deploy import DeployConfig
-from wavelander.control.cascade import Gains, lateral_velocity_reference
+from wavelander.config.vehicle import VehicleConfig
 from wavelander.deploy.estimator import PadFilter, pad_geometry
 from wavelander.deploy.frames import FLU_FRD, attitude_to_quat_enu, enu_to_ned, ned_to_enu, quat_to_mat
 from wavelander.errors import WavelanderError
@@ -139,7 +139,7 @@ class Commander:
         self,
         cfg: DeployConfig,
         policy: Policy,
-        gains: Gains,
+        gains: VehicleConfig,
         gear_offset: np.ndarray,
         dt: float,
         align_radius_m: float,
@@ -204,11 +204,7 @@ class Commander:
         if self.previous_tilt is None:
             self.previous_tilt = tilt_from_quat(pad_quat)
         obs, self.previous_tilt = build_observation(h, hdot, pad_quat, self.previous_tilt, self.dt)
-        g = self.gains
-        self.integral = np.clip(
-            self.integral + state.lateral_error * self.dt, -g.lateral_integral_max, g.lateral_integral_max
-        )
-        v_xy = lateral_velocity_reference(state.lateral_error[None], state.lateral_rate[None], self.integral[None], g)
+        v_xy = self.lateral(state.lateral_error, state.lateral_rate)
         aligned = (
             np.hypot(*state.lateral_error) <= self.align_radius_m
             and np.hypot(*state.lateral_rate) <= self.align_speed_mps
@@ -218,9 +214,17 @@ class Commander:
             self.engaged = True
             self.policy.reset(1)
         if not self.engaged:
-            return Decision(enu_to_ned([v_xy[0, 0], v_xy[0, 1], 0.0]), "wait", "aligning")
+            return Decision(enu_to_ned([*v_xy, 0.0]), "wait", "aligning")
         v_z = float(self.policy.act(obs.astype(np.float32))[0])
-        return Decision(enu_to_ned([v_xy[0, 0], v_xy[0, 1], v_z]), "policy", f"h={state.h:.3f} m")
+        return Decision(enu_to_ned([*v_xy, v_z]), "policy", f"h={state.h:.3f} m")
+
+    def lateral(self, error: np.ndarray, rate: np.ndarray) -> np.ndarray:
+        """The paper's SE(2) PID v_xy = Kp e + Ki int(e) + Kd de/dt with the vehicle's gains, norm-limited."""
+        g = self.gains
+        self.integral = np.clip(self.integral + error * self.dt, -g.lateral_integral_max, g.lateral_integral_max)
+        v = g.lateral_kp * error + g.lateral_ki * self.integral + g.lateral_kd * rate
+        speed = float(np.hypot(*v))
+        return v * min(1.0, g.lateral_speed_max / max(speed, 1e-12))
 
 
 @dataclass

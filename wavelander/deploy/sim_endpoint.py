@@ -1,0 +1,229 @@
+"""`wavelander sim-mavlink`: MAVLink-in-the-loop against our own MuJoCo vehicle model (not ArduPilot or PX4 SITL).
+
+No autopilot SITL binary can be installed here, so this endpoint stands in for one at the MAVLink interface the
+offboard node uses, and nothing more: HEARTBEAT (1 Hz), LOCAL_POSITION_NED and ATTITUDE (50 Hz by default),
+EXTENDED_SYS_STATE (1 Hz and at touchdown), LANDING_TARGET (the tag estimate a camera process would publish,
+from the simulator's state with optional noise), COMMAND_ACK for mode changes and arming. It accepts
+SET_POSITION_TARGET_LOCAL_NED with the velocity-only mask in LOCAL_NED and counts anything else as rejected;
+without a valid setpoint for setpoint_timeout_s (or outside GUIDED/OFFBOARD, or disarmed) the vehicle holds.
+Latency and loss apply to every message in both directions. The vehicle runs in real time.
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+import threading
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from wavelander.config.deploy import MavlinkSimConfig
+from wavelander.deploy.frames import FLU_FRD, enu_to_ned, flu_to_frd, mat_to_quat, ned_to_enu, quat_enu_to_attitude
+from wavelander.deploy.mavlink_node import (
+    ARDUCOPTER_GUIDED,
+    MAV_AUTOPILOT_ARDUPILOTMEGA,
+    MAV_AUTOPILOT_PX4,
+    MAV_CMD_COMPONENT_ARM_DISARM,
+    MAV_CMD_DO_SET_MODE,
+    MAV_FRAME_BODY_FRD,
+    MAV_FRAME_LOCAL_NED,
+    MAV_MODE_FLAG_CUSTOM_MODE_ENABLED,
+    MAV_MODE_FLAG_SAFETY_ARMED,
+    MAV_RESULT_ACCEPTED,
+    PX4_MAIN_OFFBOARD,
+    VELOCITY_ONLY_MASK,
+    open_connection,
+)
+from wavelander.deploy.plant import Plant
+
+MAV_RESULT_DENIED = 2
+MAV_RESULT_UNSUPPORTED = 3
+MAV_LANDED_STATE_ON_GROUND = 1
+MAV_LANDED_STATE_IN_AIR = 2
+ARDUCOPTER_LOITER = 5
+PX4_MAIN_POSCTL = 3
+PX4_SETPOINT_STREAM_S = 0.5
+"""PX4 refuses OFFBOARD unless setpoints arrived within this long (it needs a stream before the switch)."""
+
+
+@dataclass
+class EndpointReport:
+    """What the endpoint saw: setpoints, commands, the vehicle's path and its touchdown."""
+
+    setpoints_accepted: int = 0
+    setpoints_rejected: int = 0
+    descent_setpoints: int = 0
+    commands: list[tuple[int, int]] = field(default_factory=list)
+    """(command, MAV_RESULT) of every COMMAND_LONG answered."""
+    holds: int = 0
+    """Physics steps flown on the hold fallback (no valid setpoint, wrong mode or disarmed)."""
+    touchdown: dict | None = None
+    track: list[tuple[float, float, float]] = field(default_factory=list)
+    """(time, gear height above the pad, commanded vertical velocity ENU) at 10 Hz."""
+
+
+class MavlinkEndpoint:
+    """The autopilot side of the link in front of a Plant, served in real time."""
+
+    def __init__(self, plant: Plant, cfg: MavlinkSimConfig, gear_point: np.ndarray, seed: int = 0) -> None:
+        self.plant = plant
+        self.cfg = cfg
+        self.gear_point = np.asarray(gear_point, dtype=float)
+        self.rng = np.random.default_rng(seed)
+        self.conn = open_connection(cfg.connect, system=1, component=1)
+        self.px4 = cfg.autopilot == "px4"
+        self.armed = cfg.start_armed
+        self.custom_mode = PX4_MAIN_POSCTL << 16 if self.px4 else ARDUCOPTER_LOITER
+        self.setpoint = np.zeros(3)
+        self.setpoint_time = -np.inf
+        self.report = EndpointReport()
+        self._queue: list[tuple[float, int, str, Any]] = []
+        self._order = itertools.count()
+        self._due = {"heartbeat": 0.0, "position": 0.0, "attitude": 0.0, "tag": 0.0, "sys": 0.0, "track": 0.0}
+
+    def offboard(self) -> bool:
+        if self.px4:
+            return (self.custom_mode >> 16) & 0xFF == PX4_MAIN_OFFBOARD
+        return self.custom_mode == ARDUCOPTER_GUIDED
+
+    def _lost(self) -> bool:
+        return self.rng.random() < self.cfg.loss
+
+    def _later(self, now: float, direction: str, msg: Any) -> None:
+        """Queue a message for delivery after the configured latency (or drop it)."""
+        if not self._lost():
+            heapq.heappush(self._queue, (now + self.cfg.latency_s, next(self._order), direction, msg))
+
+    def _deliver(self, now: float) -> None:
+        while self._queue and self._queue[0][0] <= now:
+            _, _, direction, msg = heapq.heappop(self._queue)
+            if direction == "out":
+                dropout = self.cfg.link_dropout_after_s
+                if dropout is None or now < dropout:
+                    self.conn.mav.send(msg)
+            else:
+                self._handle(msg, now)
+
+    def _handle(self, msg: Any, now: float) -> None:
+        kind = msg.get_type()
+        if kind == "SET_POSITION_TARGET_LOCAL_NED":
+            if msg.type_mask == VELOCITY_ONLY_MASK and msg.coordinate_frame == MAV_FRAME_LOCAL_NED:
+                self.setpoint = np.array([msg.vx, msg.vy, msg.vz])
+                self.setpoint_time = now
+                self.report.setpoints_accepted += 1
+                self.report.descent_setpoints += msg.vz > 0
+            else:
+                self.report.setpoints_rejected += 1
+        elif kind == "COMMAND_LONG":
+            result = self._command(msg, now)
+            self.report.commands.append((msg.command, result))
+            self._later(now, "out", self.conn.mav.command_ack_encode(msg.command, result))
+
+    def _command(self, msg: Any, now: float) -> int:
+        if msg.command == MAV_CMD_DO_SET_MODE:
+            if self.cfg.refuse_mode or not int(msg.param1) & MAV_MODE_FLAG_CUSTOM_MODE_ENABLED:
+                return MAV_RESULT_DENIED
+            if self.px4:
+                if int(msg.param2) == PX4_MAIN_OFFBOARD and now - self.setpoint_time > PX4_SETPOINT_STREAM_S:
+                    return MAV_RESULT_DENIED
+                self.custom_mode = int(msg.param2) << 16 | int(msg.param3) << 24
+            else:
+                self.custom_mode = int(msg.param2)
+            return MAV_RESULT_ACCEPTED
+        if msg.command == MAV_CMD_COMPONENT_ARM_DISARM:
+            if msg.param1 == 1 and self.cfg.refuse_arm:
+                return MAV_RESULT_DENIED
+            self.armed = msg.param1 == 1
+            return MAV_RESULT_ACCEPTED
+        return MAV_RESULT_UNSUPPORTED
+
+    def _command_velocity(self, now: float) -> np.ndarray:
+        """ENU velocity the vehicle flies now: the setpoint while valid, else hold."""
+        valid = self.armed and self.offboard() and now - self.setpoint_time <= self.cfg.setpoint_timeout_s
+        if not valid:
+            self.report.holds += 1
+            return np.zeros(3)
+        return ned_to_enu(self.setpoint)
+
+    def _publish(self, now: float) -> None:
+        cfg, mav, boot_ms = self.cfg, self.conn.mav, int(now * 1000)
+        position, velocity, rotation, omega = self.plant.vehicle()
+        if now >= self._due["heartbeat"]:
+            self._due["heartbeat"] = now + 1.0
+            base = MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | (MAV_MODE_FLAG_SAFETY_ARMED if self.armed else 0)
+            autopilot = MAV_AUTOPILOT_PX4 if self.px4 else MAV_AUTOPILOT_ARDUPILOTMEGA
+            self._later(now, "out", mav.heartbeat_encode(2, autopilot, base, self.custom_mode, 4))
+        if now >= self._due["position"]:
+            self._due["position"] = now + 1.0 / cfg.position_rate_hz
+            p, v = enu_to_ned(position), enu_to_ned(velocity)
+            self._later(now, "out", mav.local_position_ned_encode(boot_ms, *map(float, p), *map(float, v)))
+        if now >= self._due["attitude"]:
+            self._due["attitude"] = now + 1.0 / cfg.attitude_rate_hz
+            roll, pitch, yaw = quat_enu_to_attitude(mat_to_quat(rotation))
+            rates = flu_to_frd(omega)
+            self._later(now, "out", mav.attitude_encode(boot_ms, roll, pitch, yaw, *map(float, rates)))
+        dropout = cfg.tag_dropout_after_s
+        if now >= self._due["tag"] and (dropout is None or now < dropout):
+            self._due["tag"] = now + 1.0 / cfg.tag_rate_hz
+            self._later(now, "out", self._landing_target(position, rotation))
+        landed = self.plant.touchdown is not None
+        if now >= self._due["sys"] or (landed and self.report.touchdown is None):
+            self._due["sys"] = now + 1.0
+            state = MAV_LANDED_STATE_ON_GROUND if landed else MAV_LANDED_STATE_IN_AIR
+            self._later(now, "out", mav.extended_sys_state_encode(0, state))
+            self.report.touchdown = self.plant.touchdown
+
+    def _landing_target(self, position: np.ndarray, rotation: np.ndarray) -> Any:
+        """The pad seen from the body (FRD), as a camera process running the tag estimator would report it."""
+        pad_position, pad_rotation = self.plant.pad()
+        p_body = rotation.T @ (pad_position - position) + self.rng.normal(0.0, self.cfg.tag_noise_m, 3)
+        r_body_pad = rotation.T @ pad_rotation @ _small_rotation(self.rng.normal(0.0, self.cfg.tag_noise_rad, 3))
+        x, y, z = (float(c) for c in FLU_FRD @ p_body)
+        q = [float(c) for c in mat_to_quat(FLU_FRD @ r_body_pad)]
+        t_usec = int(self.plant.time * 1e6)
+        return self.conn.mav.landing_target_encode(
+            t_usec, 0, MAV_FRAME_BODY_FRD, 0.0, 0.0, float(np.linalg.norm(p_body)), 0.0, 0.0, x, y, z, q, 2, 1
+        )
+
+    def serve(self, stop: threading.Event | None = None, linger_s: float = 1.0) -> EndpointReport:
+        """Run in real time until duration_s, `stop`, or linger_s after touchdown."""
+        start = time.monotonic()
+        landed_at = None
+        while True:
+            now = time.monotonic() - start
+            if now > self.cfg.duration_s or (stop is not None and stop.is_set()):
+                break
+            if landed_at is not None and now - landed_at > linger_s:
+                break
+            while (msg := self.conn.recv_match(blocking=False)) is not None:
+                if msg.get_type() != "BAD_DATA":
+                    self._later(now, "in", msg)
+            self._deliver(now)
+            while self.plant.touchdown is None and self.plant.time + self.plant.dt <= now:
+                v = self._command_velocity(now)
+                self.plant.step(v)
+                if self.plant.time >= self._due["track"]:
+                    self._due["track"] = self.plant.time + 0.1
+                    position, _, rotation, _ = self.plant.vehicle()
+                    h = (position + rotation @ self.gear_point)[2] - self.plant.pad()[0][2]
+                    self.report.track.append((self.plant.time, float(h), float(v[2])))
+            if self.plant.touchdown is not None and landed_at is None:
+                landed_at = now
+            self._publish(now)
+            time.sleep(0.0005)
+        self.report.touchdown = self.plant.touchdown
+        self.conn.close()
+        return self.report
+
+
+def _small_rotation(axis_angle: np.ndarray) -> np.ndarray:
+    """Rotation matrix of an axis-angle vector (Rodrigues), for orientation noise."""
+    angle = float(np.linalg.norm(axis_angle))
+    if angle < 1e-12:
+        return np.eye(3)
+    k = axis_angle / angle
+    skew = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + np.sin(angle) * skew + (1 - np.cos(angle)) * skew @ skew
