@@ -2,8 +2,8 @@
 # Changed from ppo/paper by measurement on a 2-core machine; see the training issue's closing note.
 name: cpu
 num_envs: 1024
-num_steps_per_env: 64
-max_iterations: 200
+num_steps_per_env: 32
+max_iterations: 400
 actor_hidden_dims: [128, 64]
 critic_hidden_dims: [256, 128]
 rnn_hidden_dim: 64
@@ -24,6 +24,6 @@ value_loss_coef: 1.0
 use_clipped_value_loss: true
 max_grad_norm: 1.0
 save_interval: 25
-validation_interval: 10
+validation_interval: 20
 validation_episodes: 256
 torch_threads: 2

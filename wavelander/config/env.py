@@ -35,6 +35,9 @@ class EnvConfig:
     """Lowest velocity-loop gain c (1/s at nominal mass); the velocity time constant is tau = m_s / c."""
     damping_max: float = bounded(12.0, gt=0.0)
     """Highest velocity-loop gain c; with the default mass range tau spans 0.058 s to 0.43 s."""
+    reward_times_dt: bool = True
+    """Hand PPO R_t * control_dt, as Isaac Lab's reward manager (where Table I was tuned) does; the terms' ratios,
+    and so the optimal policy, are unchanged, but returns stay small enough for PPO's clipped value loss."""
     obs_noise_height: float = bounded(0.02, ge=0.0)
     """Std of the Gaussian noise on the actor's h and hdot (the critic sees them clean)."""
     obs_noise_attitude: float = bounded(0.01, ge=0.0)

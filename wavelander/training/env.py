@@ -11,6 +11,8 @@ Model, per environment:
   env.delay_steps_max control steps drawn per episode; the delay buffer starts at hover (0 m/s).
 - h = z - heave is the gear-to-pad vertical distance (the pad reference is its centre, which the 1-D model sits
   above), hdot = v - heave rate (the rate over the last wave step, the slope of the piecewise-linear pad motion).
+- Reward: the paper's four terms (training/reward.py), times control_dt when env.reward_times_dt (Isaac Lab's
+  convention); extras["log"] carries each term's episode sum in the paper's units.
 - Contact when h <= 0 at the end of a control step: the episode terminates there and the touchdown is scored with
   the tilt and hdot of that step. The time limit env.episode_length_s is reported as a time-out.
 
@@ -106,7 +108,7 @@ class LandingEnv(VecEnv):
         contact = h <= 0.0
         time_out = (self.episode_length_buf >= self.max_episode_length) & ~contact
         terms = reward_terms(self.config.reward, h, hdot, tilt, contact, command, self.previous_command)
-        reward = sum(terms.values())
+        reward = sum(terms.values()) * (self.dt if cfg.reward_times_dt else 1.0)
         for term, value in terms.items():
             self.episode_sums[term] += value
         self.previous_command = command

@@ -1,0 +1,127 @@
+"""The batched landing env: shapes, dynamics, touchdown and time-out, randomisation ranges, seeded replay."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import pytest
+import torch
+
+from wavelander.config import compose
+from wavelander.training.env import LandingEnv
+from wavelander.training.reward import TERMS
+
+
+def make(num_envs: int = 64, seed: int = 0, **env: object) -> LandingEnv:
+    config = compose(["wave=train"])
+    config = replace(config, env=replace(config.env, **env))
+    return LandingEnv(config, num_envs, seed=seed)
+
+
+def test_shapes_and_finite_values_under_random_actions() -> None:
+    env = make(128)
+    obs = env.get_observations()
+    assert obs["policy"].shape == (128, 4) and obs["critic"].shape[0] == 128
+    for _ in range(300):
+        obs, reward, done, extras = env.step(torch.randn(128, 1, generator=env.generator))
+        assert reward.shape == (128,) and done.shape == (128,) and extras["time_outs"].shape == (128,)
+        assert all(torch.isfinite(v).all() for v in obs.values()) and torch.isfinite(reward).all()
+
+
+def test_actor_gets_noise_and_critic_the_clean_observation() -> None:
+    env = make(4096)
+    obs = env.get_observations()
+    noise = obs["policy"] - obs["critic"][:, :4]
+    assert noise[:, :2].std().item() == pytest.approx(0.02, rel=0.1)
+    assert noise[:, 2:].std().item() == pytest.approx(0.01, rel=0.1)
+    assert torch.allclose(obs["critic"][:, 0], env.z - env.wave_state.pose[:, 0])
+
+
+def test_constant_descent_touches_down_and_the_episode_restarts() -> None:
+    env = make(256)
+    landed = torch.zeros(256, dtype=torch.bool)
+    for _ in range(300):
+        _, _, done, extras = env.step(torch.full((256, 1), -0.45))
+        touch = done.bool() & ~extras["time_outs"]
+        assert torch.equal(touch, extras["outcome"]["contact"])
+        assert (env.episode_length_buf[touch] == 0).all()
+        restarted_h = env.get_observations()["critic"][touch, 0]
+        assert ((restarted_h >= 0.3 - 1e-5) & (restarted_h <= 2.0 + 1e-5)).all()
+        landed |= touch
+    assert landed.all()
+
+
+def test_hover_times_out_at_the_limit_and_reports_a_time_out() -> None:
+    env = make(64, episode_length_s=0.2, init_height_min=1.5, init_speed_max=0.0)
+    for step in range(1, 11):
+        _, _, done, extras = env.step(torch.zeros(64, 1))
+        assert bool(done.all()) == (step == 10)
+        assert bool(extras["time_outs"].all()) == (step == 10)
+
+
+def test_episode_reward_is_the_sum_of_the_logged_terms_times_dt() -> None:
+    env = make(32)
+    total = torch.zeros(32)
+    for _ in range(400):
+        _, reward, done, extras = env.step(torch.full((32, 1), -0.3))
+        total += reward
+        if done.any():
+            ended = done.bool()
+            logged = sum(extras["log"][f"Episode_Reward/{term}"] for term in TERMS)
+            assert torch.allclose(total[ended], logged * env.dt, rtol=1e-4, atol=1e-4)
+            total[ended] = 0.0
+
+
+def test_velocity_loop_is_first_order_with_tau_mass_over_damping() -> None:
+    env = make(512, init_speed_max=0.0, delay_steps_max=0)
+    tau = env.mass_scale / env.damping
+    assert torch.allclose(env.tau, tau)
+    env.step(torch.full((512, 1), -0.4))
+    expected = -0.4 * (1.0 - torch.exp(-env.dt / tau))
+    assert torch.allclose(env.v, expected, atol=1e-6)
+    for _ in range(3):
+        env.step(torch.full((512, 1), 1.0))
+    assert env.v.max().item() <= 0.45 + 1e-6
+
+
+def test_delay_applies_the_command_after_the_drawn_number_of_steps() -> None:
+    env = make(512, init_speed_max=0.0, init_height_min=1.5)
+    first_move = torch.full((512,), -1)
+    for step in range(5):
+        env.step(torch.full((512, 1), -0.4))
+        moved = (env.v.abs() > 1e-6) & (first_move < 0)
+        first_move[moved] = step
+    assert torch.equal(first_move, env.delay)
+
+
+def test_randomisation_stays_in_its_ranges_and_covers_them() -> None:
+    env = make(4096)
+    assert set(env.delay.unique().tolist()) == {0, 1, 2, 3}
+    assert env.mass_scale.min() >= 0.7 and env.mass_scale.max() <= 1.3
+    assert env.mass_scale.min() < 0.72 and env.mass_scale.max() > 1.28
+    assert env.damping.min() >= 3.0 and env.damping.max() <= 12.0
+    counts = (env.wave_params.amplitude[:, 0] > 0).sum(-1)
+    assert counts.min() == 3 and counts.max() == 8
+
+
+def test_tilt_scale_shrinks_the_pad_tilt_of_new_episodes() -> None:
+    env = make(1024)
+    env.set_tilt_scale(0.25)
+    env._reset(torch.arange(1024))
+    assert env.wave_params.bound[:, 1].max().item() <= math.radians(60) * 0.25 + 1e-6
+
+
+def test_seeded_envs_replay_exactly_and_seeds_differ() -> None:
+    def rollout(seed: int) -> tuple[torch.Tensor, torch.Tensor]:
+        env = make(64, seed=seed)
+        observations, rewards = [], []
+        for k in range(150):
+            obs, reward, _, _ = env.step(torch.full((64, 1), -0.3 + 0.002 * k))
+            observations.append(obs["policy"])
+            rewards.append(reward)
+        return torch.stack(observations), torch.stack(rewards)
+
+    a, b, c = rollout(3), rollout(3), rollout(4)
+    assert torch.equal(a[0], b[0]) and torch.equal(a[1], b[1])
+    assert not torch.equal(a[0], c[0])

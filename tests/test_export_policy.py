@@ -1,0 +1,66 @@
+"""Exported policy parity: TorchScript and ONNX equal the eager rsl-rl actor over whole episodes, any batch size."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import onnxruntime as ort
+import pytest
+import torch
+from rsl_rl.models import RNNModel
+from tensordict import TensorDict
+
+from wavelander.training.export import InferencePolicy, actor_kwargs, write_exported
+
+ARCH = {
+    "hidden_dims": [128, 64],
+    "activation": "elu",
+    "obs_normalization": True,
+    "rnn_type": "gru",
+    "rnn_hidden_dim": 64,
+    "rnn_num_layers": 1,
+    "init_std": 1.5,
+}
+
+
+@pytest.fixture(scope="module")
+def trained_actor() -> RNNModel:
+    torch.manual_seed(0)
+    obs = TensorDict({"policy": torch.zeros(1, 4)}, batch_size=[1])
+    actor = RNNModel(obs, {"actor": ["policy"]}, "actor", 1, **actor_kwargs(ARCH))
+    data = torch.randn(512, 4) * torch.tensor([0.5, 0.3, 0.2, 1.0]) + torch.tensor([1.0, -0.2, 0.1, 0.0])
+    actor.train()
+    actor.update_normalization(TensorDict({"policy": data}, batch_size=[512]))
+    actor.eval()
+    assert actor.obs_normalizer.count.item() == 512
+    return actor
+
+
+@pytest.mark.parametrize("batch", [1, 7])
+def test_torchscript_and_onnx_match_the_eager_actor(trained_actor: RNNModel, tmp_path: Path, batch: int) -> None:
+    out = write_exported(InferencePolicy(trained_actor), tmp_path, {"rnn_hidden_dim": 64})
+    scripted = torch.jit.load(str(out / "policy.pt"))
+    session = ort.InferenceSession(str(out / "policy.onnx"))
+    assert [i.name for i in session.get_inputs()] == ["obs", "h_in"]
+    assert [o.name for o in session.get_outputs()] == ["action", "h_out"]
+    trained_actor.reset()
+    hidden = torch.zeros(1, batch, 64)
+    hidden_onnx = hidden.numpy()
+    generator = torch.Generator().manual_seed(batch)
+    for _ in range(30):
+        obs = torch.randn(batch, 4, generator=generator)
+        with torch.no_grad():
+            eager = trained_actor(TensorDict({"policy": obs}, batch_size=[batch]))
+            action, hidden = scripted(obs, hidden)
+        assert action.shape == (batch, 1) and hidden.shape == (1, batch, 64)
+        assert torch.allclose(action, eager, atol=1e-5)
+        onnx_action, hidden_onnx = session.run(None, {"obs": obs.numpy(), "h_in": hidden_onnx})
+        assert np.allclose(onnx_action, eager.numpy(), atol=1e-5)
+    assert np.allclose(hidden_onnx, hidden.numpy(), atol=1e-5)
+
+
+def test_the_normaliser_is_baked_in(trained_actor: RNNModel) -> None:
+    policy = InferencePolicy(trained_actor)
+    obs = torch.tensor([[1.0, -0.2, 0.1, 0.0]])
+    assert torch.allclose(policy.normalizer(obs), torch.zeros(1, 4), atol=0.1)

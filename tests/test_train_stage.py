@@ -1,0 +1,103 @@
+"""The train stage end to end: CLI run with a temporary MLflow store, resume, safe loading, seeded replay."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+import torch
+from mlflow.tracking import MlflowClient
+from typer.testing import CliRunner
+
+from cli.main import app
+from wavelander.config import compose
+from wavelander.errors import CheckpointError
+from wavelander.stages import run_stage, stage_overrides
+from wavelander.training.checkpoint import load_checkpoint, periodic_checkpoints
+
+TINY = [
+    "ppo.num_envs=32",
+    "ppo.num_steps_per_env=8",
+    "ppo.num_mini_batches=2",
+    "ppo.num_learning_epochs=1",
+    "ppo.validation_episodes=16",
+    "ppo.validation_interval=1",
+    "ppo.save_interval=1",
+    "env.episode_length_s=0.1",
+]
+"""A training run small enough for the default test run (seconds)."""
+
+
+def train(isolated: list[str], *overrides: str) -> Path:
+    full = stage_overrides("train", [*isolated, *TINY, *overrides])
+    return run_stage("train", compose(full), full)
+
+
+def mlflow_run(tmp_path: Path, run_dir: Path):
+    client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
+    experiment = client.get_experiment_by_name("wavelander")
+    runs = client.search_runs([experiment.experiment_id], f"tags.run_dir = '{run_dir.resolve()}'")
+    assert len(runs) == 1
+    return client, runs[0]
+
+
+def test_two_iterations_through_the_cli_log_to_mlflow_and_export(tmp_path: Path, isolated: list[str]) -> None:
+    result = CliRunner().invoke(app, ["train", *isolated, *TINY, "ppo.max_iterations=2", "run_name=cli"])
+    assert result.exit_code == 0, result.output
+    run_dir = next((tmp_path / "train").iterdir())
+    exported = run_dir / "exported"
+    assert (exported / "policy.pt").is_file() and (exported / "policy.onnx").is_file()
+    meta = json.loads((exported / "policy.json").read_text())
+    assert meta["observation"] == ["h", "hdot", "tilt", "tilt_rate"] and meta["action_clip"] == 0.45
+    assert meta["control_dt"] == 0.02 and meta["rnn_hidden_dim"] == 64 and meta["obs_size"] == 4
+    client, run = mlflow_run(tmp_path, run_dir)
+    assert run.info.status == "FINISHED"
+    metrics = run.data.metrics
+    assert not any(name.startswith("/") for name in metrics)
+    for name in ("Loss/value", "Train/mean_reward", "Validation/success", "Episode_Reward/touchdown"):
+        assert name in metrics, sorted(metrics)
+    assert len(client.get_metric_history(run.info.run_id, "Loss/value")) == 2
+    artifacts = {a.path for a in client.list_artifacts(run.info.run_id)}
+    assert {"checkpoints", "exported", "rsl_rl.json"} <= artifacts
+    assert json.loads((run_dir / "validation.json").read_text())[-1]["iteration"] == 1
+
+
+def test_resume_restores_iteration_optimiser_normaliser_and_curriculum(tmp_path: Path, isolated: list[str]) -> None:
+    first = train(isolated, "ppo.max_iterations=4", "run_name=first")
+    _, run = mlflow_run(tmp_path, first)
+    before = load_checkpoint(first / "checkpoints" / "model_3.pt")
+    for source in (str(first), run.info.run_id):
+        resumed = train(isolated, "ppo.max_iterations=6", f"resume={source}")
+        names = [p.name for p in periodic_checkpoints(resumed)]
+        assert names == ["model_4.pt", "model_5.pt"], names
+        after = load_checkpoint(resumed / "checkpoints" / "model_4.pt")
+        assert after["infos"]["curriculum"]["iteration"] == 5
+        count = after["actor_state_dict"]["obs_normalizer.count"]
+        assert count > before["actor_state_dict"]["obs_normalizer.count"]
+        steps = [c["optimizer_state_dict"]["state"][0]["step"].item() for c in (before, after)]
+        assert steps[1] == steps[0] + 2
+        assert (resumed / "checkpoints" / "best.pt").is_file()
+
+
+def test_missing_or_corrupt_checkpoints_are_one_line_errors(tmp_path: Path, isolated: list[str]) -> None:
+    broken = tmp_path / "broken.pt"
+    broken.write_bytes(b"not a checkpoint")
+    with pytest.raises(CheckpointError, match="cannot be read"):
+        load_checkpoint(broken)
+    with pytest.raises(CheckpointError, match="does not exist"):
+        load_checkpoint(tmp_path / "absent.pt")
+    result = CliRunner().invoke(app, ["export", str(broken), *isolated])
+    errors = [line for line in result.output.splitlines() if line.startswith("error:")]
+    assert result.exit_code == 2 and len(errors) == 1 and "cannot be read" in errors[0]
+    result = CliRunner().invoke(app, ["train", *isolated, *TINY, f"resume={tmp_path / 'nowhere'}"])
+    assert result.exit_code == 2 and "Traceback" not in result.output and "MLflow run id" in result.output
+
+
+def test_seeded_training_is_reproducible(isolated: list[str]) -> None:
+    a = train(isolated, "ppo.max_iterations=1", "run_name=a")
+    b = train(isolated, "ppo.max_iterations=1", "run_name=b")
+    c = train(isolated, "ppo.max_iterations=1", "run_name=c", "seed=1")
+    weights = [load_checkpoint(run / "checkpoints" / "model_0.pt")["actor_state_dict"] for run in (a, b, c)]
+    assert all(torch.equal(weights[0][k], weights[1][k]) for k in weights[0])
+    assert not all(torch.equal(weights[0][k], weights[2][k]) for k in weights[0])
