@@ -2,9 +2,9 @@
 
 - `wait_calm`: threshold switching on the observed tilt and tilt rate (what the paper's reward avoids).
 - `predictive`: the model-based line of work (predict the quiet window, commit to it) with the observation alone:
-  a greedy multisine least-squares fit of the tilt^2 history (tilt^2 = roll^2 + pitch^2 of multisines is itself a
-  multisine, at the sums and differences of the pad's frequencies), extrapolated to find the next calm window; the
-  final descent is timed to arrive inside it.
+  an autoregressive least-squares fit of the tilt^2 history (tilt^2 = roll^2 + pitch^2 of multisines is itself a
+  multisine, at the sums and differences of the pad's frequencies, and a multisine obeys a linear recurrence),
+  extrapolated to find the next calm window; the final descent is timed to arrive inside it.
 - `oracle`: not deployable; it reads the pad's future motion (PadFuture) and plans the reachable touchdown instant
   with the lowest tilt under the same +-command limit, re-planning as it goes. It bounds what any vertical
   strategy on this interface could achieve.
@@ -42,70 +42,46 @@ class WaitCalm(Strategy):
         return wait_calm_command(obs, self.config.eval.wait_calm, self.config.env.action_clip)
 
 
-@dataclass(frozen=True)
-class MultisineFit:
-    """y(t) ~ offset + sum_m a_m cos(2 pi f_m t) + b_m sin(2 pi f_m t), t in seconds from the first sample."""
+def fit_autoregression(y: np.ndarray, order: int) -> np.ndarray:
+    """Forward-backward least-squares AR(order) coefficients with an intercept, [order + 1], of samples y [N].
 
-    freq: np.ndarray
-    """[M] frequencies in Hz."""
-    coef: np.ndarray
-    """[1 + 2M] offset, then the cos and sin coefficients."""
-
-    def __call__(self, t: np.ndarray) -> np.ndarray:
-        angle = 2 * np.pi * np.asarray(t)[:, None] * self.freq[None, :]
-        return (
-            self.coef[0]
-            + np.cos(angle) @ self.coef[1 : 1 + len(self.freq)]
-            + np.sin(angle) @ self.coef[1 + len(self.freq) :]
-        )
-
-
-def _design(t: np.ndarray, freq: np.ndarray) -> np.ndarray:
-    angle = 2 * np.pi * t[:, None] * freq[None, :]
-    return np.concatenate([np.ones((len(t), 1)), np.cos(angle), np.sin(angle)], axis=1)
-
-
-def fit_multisine(y: np.ndarray, dt: float, components: int, max_freq_hz: float) -> MultisineFit:
-    """Greedy least-squares multisine fit of samples y [N] spaced dt.
-
-    Each round picks the peak of the residual's Hann-windowed, 8x zero-padded periodogram (refined by a parabola
-    through the three top bins), then refits every amplitude jointly; a frequency below one cycle per window is
-    not resolvable and is left to the offset.
+    A sum of M sinusoids plus a constant obeys an exact linear recurrence of order 2M (plus the intercept), so the
+    fit extrapolates a multisine from its own history; fitting forwards and backwards halves the variance
+    (the modified covariance method).
     """
-    n = len(y)
-    t = np.arange(n) * dt
-    size = 1 << int(np.ceil(np.log2(8 * n)))
-    grid = np.fft.rfftfreq(size, dt)
-    usable = (grid >= 1.0 / (n * dt)) & (grid <= max_freq_hz)
-    window = np.hanning(n)
-    freq = np.zeros(0)
-    coef = np.array([y.mean()])
-    residual = y - coef[0]
-    for _ in range(components):
-        power = np.abs(np.fft.rfft(residual * window, size)) ** 2
-        power[~usable] = 0.0
-        k = int(np.argmax(power))
-        if power[k] <= 0.0:
-            break
-        shift = 0.0
-        if 0 < k < len(power) - 1 and usable[k - 1] and usable[k + 1]:
-            a, b, c = np.log(power[k - 1 : k + 2] + 1e-300)
-            shift = 0.5 * (a - c) / (a - 2 * b + c) if a - 2 * b + c < 0 else 0.0
-        freq = np.append(freq, grid[k] + shift * (grid[1] - grid[0]))
-        design = _design(t, freq)
-        coef = np.linalg.lstsq(design, y, rcond=None)[0]
-        residual = y - design @ coef
-    return MultisineFit(freq=freq, coef=coef)
+    lags = np.lib.stride_tricks.sliding_window_view(y, order + 1)
+    ones = np.ones((len(lags), 1))
+    forward = np.concatenate([lags[:, -2::-1], ones], axis=1)
+    backward = np.concatenate([lags[:, 1:], ones], axis=1)
+    design = np.concatenate([forward, backward])
+    target = np.concatenate([lags[:, -1], lags[:, 0]])
+    return np.linalg.lstsq(design, target, rcond=None)[0]
+
+
+def extrapolate(y: np.ndarray, coef: np.ndarray, steps: int) -> np.ndarray:
+    """The next `steps` samples [steps] of y under the AR recurrence coef (fit_autoregression's layout)."""
+    order = len(coef) - 1
+    recent = list(y[-order:])
+    out = np.empty(steps)
+    for k in range(steps):
+        out[k] = np.dot(coef[:order], recent[::-1][:order]) + coef[order]
+        recent = recent[1:] + [out[k]]
+    return out
 
 
 def predict_tilt(history: np.ndarray, dt: float, cfg: Any) -> np.ndarray:
-    """Predicted tilt [H] over the next horizon_s (samples dt, dt, 2 dt, ...) from the tilt history [N].
+    """Predicted tilt [H] at dt, 2 dt, ..., horizon_s after the last sample of the tilt history [N] (spacing dt).
 
-    The fit is of tilt^2 (a multisine when roll and pitch are); the prediction is its square root, clipped at 0.
+    tilt^2 = roll^2 + pitch^2 is a multisine when roll and pitch are (at the sums and differences of their
+    frequencies), so the AR model is fitted to tilt^2, subsampled every `decimate` samples (ending at the newest)
+    to keep the recurrence well conditioned; the prediction is linearly interpolated back to dt and square-rooted.
     """
-    fit = fit_multisine(history**2, dt, cfg.components, cfg.max_freq_hz)
-    ahead = len(history) - 1 + np.arange(1, round(cfg.horizon_s / dt) + 1)
-    return np.sqrt(np.maximum(fit(ahead * dt), 0.0))
+    coarse = (history[::-1][:: cfg.decimate][::-1]) ** 2
+    step = cfg.decimate * dt
+    steps = int(np.ceil(cfg.horizon_s / step))
+    ahead = extrapolate(coarse, fit_autoregression(coarse, cfg.ar_order), steps)
+    t = dt * np.arange(1, round(cfg.horizon_s / dt) + 1)
+    return np.sqrt(np.maximum(np.interp(t, step * np.arange(steps + 1), np.r_[coarse[-1], ahead]), 0.0))
 
 
 def first_calm_window(tilt: np.ndarray, dt: float, calm_tilt: float, min_window_s: float, earliest_s: float = 0.0):

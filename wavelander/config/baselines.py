@@ -1,0 +1,89 @@
+"""Schema of the extra vertical strategies (issue 7): wait-for-calm, predictive timing and the oracle bound.
+
+Each dataclass is one field of EvalConfig (eval.wait_calm, eval.predictive, eval.oracle). Every strategy commands
+v_ref_z within +-command_limit, the same clip as the policy's action (env.action_clip, paper Eq. action clip).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from wavelander.config.fields import bounded
+
+
+@dataclass
+class WaitCalmConfig:
+    """Threshold switching, the design the paper argues against: descend only while the pad looks calm."""
+
+    descent_speed: float = bounded(0.3, gt=0.0, le=0.45)
+    """Descent speed in m/s while calm (and always above hold_height)."""
+    tilt_max: float = bounded(0.08, gt=0.0)
+    """Calm: observed pad tilt at most this, in rad (a margin below the 0.10 rad success threshold)."""
+    tilt_rate_max: float = bounded(0.15, gt=0.0)
+    """Calm: observed |tilt rate| at most this, in rad/s (a calm moment that is ending is not calm)."""
+    hold_height: float = bounded(0.3, gt=0.0)
+    """Below this height (m) a non-calm pad stops the descent: hold altitude (v_ref_z = 0)."""
+    climb_height: float = bounded(0.1, ge=0.0)
+    """Below this height (m) a non-calm pad makes the vehicle climb at climb_speed (0 never climbs)."""
+    climb_speed: float = bounded(0.2, ge=0.0, le=0.45)
+    """Climb speed in m/s when too close to a tilted pad."""
+
+    def check(self) -> tuple[list[str], str] | None:
+        """The climb band lies inside the hold band."""
+        if self.climb_height > self.hold_height:
+            return ["climb_height", "hold_height"], "climb_height must not exceed hold_height"
+        return None
+
+
+@dataclass
+class PredictiveConfig:
+    """Model-based timing (the MPC line of work): fit the tilt history, predict the next calm window, time the
+    final descent to arrive inside it."""
+
+    approach_height: float = bounded(0.4, gt=0.0)
+    """Height (m) at which the vehicle waits for the final descent."""
+    approach_speed: float = bounded(0.3, gt=0.0, le=0.45)
+    """Descent speed (m/s) down to approach_height, and the most speed of the height-hold law there."""
+    final_speed: float = bounded(0.45, gt=0.0, le=0.45)
+    """Speed (m/s) of the committed final descent."""
+    history_s: float = bounded(12.0, gt=0.0)
+    """Length of the tilt history the model is fitted to, in seconds (older samples are dropped)."""
+    min_history_s: float = bounded(5.0, gt=0.0)
+    """No prediction before this much history; the vehicle holds at approach_height meanwhile."""
+    ar_order: int = bounded(30, ge=2)
+    """Order of the autoregressive tilt^2 model (a recurrence of order 2M carries M sinusoids)."""
+    decimate: int = bounded(5, ge=1)
+    """Fit every decimate-th sample of the history (0.1 s at 50 Hz): a coarser grid keeps the AR fit well
+    conditioned for the pad's slow components."""
+    horizon_s: float = bounded(4.0, gt=0.0)
+    """How far ahead the model predicts, in seconds."""
+    calm_tilt: float = bounded(0.08, gt=0.0)
+    """A predicted window is calm where the predicted tilt is at most this, in rad (margin below 0.10)."""
+    min_window_s: float = bounded(0.3, ge=0.0)
+    """Shortest predicted calm window worth aiming at, in seconds."""
+    replan_s: float = bounded(0.2, gt=0.0)
+    """Refit and re-time every this many seconds (between refits the last plan stands)."""
+    response_tau_s: float = bounded(0.2, ge=0.0)
+    """Assumed vertical velocity time constant (s) when timing the final descent (vehicle gains: ~0.2 s)."""
+
+    def check(self) -> tuple[list[str], str] | None:
+        """The fit needs the minimum history inside the window it keeps."""
+        if self.min_history_s > self.history_s:
+            return ["min_history_s", "history_s"], "min_history_s must not exceed history_s"
+        return None
+
+
+@dataclass
+class OracleConfig:
+    """Upper bound: knows the pad's future motion and plans the touchdown instant with the lowest tilt."""
+
+    horizon_s: float = bounded(12.0, gt=0.0)
+    """Candidate touchdown instants span this far ahead, in seconds."""
+    slack_s: float = bounded(0.1, ge=0.0)
+    """A candidate's score is the worst pad tilt within +-slack_s of it (robust to small timing errors)."""
+    tie_tol: float = bounded(0.005, ge=0.0)
+    """Candidates scoring within this of the best (rad) count as equal; the earliest of them wins."""
+    replan_s: float = bounded(0.5, gt=0.0)
+    """Re-choose the touchdown instant every this many seconds (tracked to it in between, every tick)."""
+    response_tau_s: float = bounded(0.2, ge=0.0)
+    """Vertical velocity time constant (s) of the first-order response model the planner inverts."""
