@@ -38,11 +38,11 @@ def test_wait_calm_holds_over_a_tilted_pad_and_descends_over_a_level_one() -> No
     cfg = WaitCalmConfig()
     obs = np.array(
         [
-            [0.2, 0.0, 0.01, 0.0],  # level, near: descend
-            [0.2, 0.0, 0.30, 0.0],  # tilted, near: hold
-            [0.05, 0.0, 0.30, 0.5],  # tilted, very near: climb
+            [0.1, 0.0, 0.01, 0.0],  # level, near: descend
+            [0.1, 0.0, 0.30, 0.0],  # tilted, near: hold
+            [0.03, 0.0, 0.30, 0.5],  # tilted, very near: climb
             [1.0, 0.0, 0.30, 0.5],  # tilted but high: keep descending
-            [0.2, 0.0, 0.02, 0.8],  # level but tilting fast: hold
+            [0.1, 0.0, 0.02, 0.8],  # level but tilting fast: hold
         ]
     )
     v = wait_calm_command(obs, cfg, LIMIT)
@@ -59,7 +59,7 @@ def multisine_tilt(rng: np.random.Generator, t: np.ndarray, components: int = 3)
 
 
 def test_predictive_recovers_a_known_multisines_next_calm_window() -> None:
-    cfg = PredictiveConfig()
+    cfg = PredictiveConfig(horizon_s=4.0)
     dt = 0.02
     rng = np.random.default_rng(3)
     t = np.arange(0.0, cfg.history_s + cfg.horizon_s, dt)

@@ -13,17 +13,21 @@ from wavelander.config.fields import bounded
 
 @dataclass
 class WaitCalmConfig:
-    """Threshold switching, the design the paper argues against: descend only while the pad looks calm."""
+    """Threshold switching, the design the paper argues against: descend only while the pad looks calm.
 
-    descent_speed: float = bounded(0.3, gt=0.0, le=0.45)
+    Defaults from a scan on 40 paired 30/40deg pads with a 1-D first-order vehicle (tau 0.2 s): a fast descent
+    from a low hold height catches far more calm windows than the scan's slow, high-hold starting point.
+    """
+
+    descent_speed: float = bounded(0.45, gt=0.0, le=0.45)
     """Descent speed in m/s while calm (and always above hold_height)."""
-    tilt_max: float = bounded(0.08, gt=0.0)
+    tilt_max: float = bounded(0.06, gt=0.0)
     """Calm: observed pad tilt at most this, in rad (a margin below the 0.10 rad success threshold)."""
-    tilt_rate_max: float = bounded(0.15, gt=0.0)
+    tilt_rate_max: float = bounded(0.3, gt=0.0)
     """Calm: observed |tilt rate| at most this, in rad/s (a calm moment that is ending is not calm)."""
-    hold_height: float = bounded(0.3, gt=0.0)
+    hold_height: float = bounded(0.15, gt=0.0)
     """Below this height (m) a non-calm pad stops the descent: hold altitude (v_ref_z = 0)."""
-    climb_height: float = bounded(0.1, ge=0.0)
+    climb_height: float = bounded(0.05, ge=0.0)
     """Below this height (m) a non-calm pad makes the vehicle climb at climb_speed (0 never climbs)."""
     climb_speed: float = bounded(0.2, ge=0.0, le=0.45)
     """Climb speed in m/s when too close to a tilted pad."""
@@ -38,9 +42,10 @@ class WaitCalmConfig:
 @dataclass
 class PredictiveConfig:
     """Model-based timing (the MPC line of work): fit the tilt history, predict the next calm window, time the
-    final descent to arrive inside it."""
+    final descent to arrive inside it. The wave model's OU term makes the tilt unpredictable beyond about a second,
+    so the defaults wait low (short final descent) and look 2 s ahead with a margin below 0.10 rad."""
 
-    approach_height: float = bounded(0.4, gt=0.0)
+    approach_height: float = bounded(0.25, gt=0.0)
     """Height (m) at which the vehicle waits for the final descent."""
     approach_speed: float = bounded(0.3, gt=0.0, le=0.45)
     """Descent speed (m/s) down to approach_height, and the most speed of the height-hold law there."""
@@ -55,9 +60,9 @@ class PredictiveConfig:
     decimate: int = bounded(5, ge=1)
     """Fit every decimate-th sample of the history (0.1 s at 50 Hz): a coarser grid keeps the AR fit well
     conditioned for the pad's slow components."""
-    horizon_s: float = bounded(4.0, gt=0.0)
+    horizon_s: float = bounded(2.0, gt=0.0)
     """How far ahead the model predicts, in seconds."""
-    calm_tilt: float = bounded(0.08, gt=0.0)
+    calm_tilt: float = bounded(0.06, gt=0.0)
     """A predicted window is calm where the predicted tilt is at most this, in rad (margin below 0.10)."""
     min_window_s: float = bounded(0.3, ge=0.0)
     """Shortest predicted calm window worth aiming at, in seconds."""

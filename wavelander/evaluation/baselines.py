@@ -61,12 +61,10 @@ def fit_autoregression(y: np.ndarray, order: int) -> np.ndarray:
 def extrapolate(y: np.ndarray, coef: np.ndarray, steps: int) -> np.ndarray:
     """The next `steps` samples [steps] of y under the AR recurrence coef (fit_autoregression's layout)."""
     order = len(coef) - 1
-    recent = list(y[-order:])
-    out = np.empty(steps)
+    series = np.concatenate([y[-order:], np.empty(steps)])
     for k in range(steps):
-        out[k] = np.dot(coef[:order], recent[::-1][:order]) + coef[order]
-        recent = recent[1:] + [out[k]]
-    return out
+        series[order + k] = series[k : order + k][::-1] @ coef[:order] + coef[order]
+    return series[order:]
 
 
 def predict_tilt(history: np.ndarray, dt: float, cfg: Any) -> np.ndarray:
@@ -74,12 +72,13 @@ def predict_tilt(history: np.ndarray, dt: float, cfg: Any) -> np.ndarray:
 
     tilt^2 = roll^2 + pitch^2 is a multisine when roll and pitch are (at the sums and differences of their
     frequencies), so the AR model is fitted to tilt^2, subsampled every `decimate` samples (ending at the newest)
-    to keep the recurrence well conditioned; the prediction is linearly interpolated back to dt and square-rooted.
+    to keep the recurrence well conditioned (its order capped at a third of the samples, so that a short history
+    still gives an over-determined fit); the prediction is interpolated back to dt and square-rooted.
     """
     coarse = (history[::-1][:: cfg.decimate][::-1]) ** 2
     step = cfg.decimate * dt
     steps = int(np.ceil(cfg.horizon_s / step))
-    ahead = extrapolate(coarse, fit_autoregression(coarse, cfg.ar_order), steps)
+    ahead = extrapolate(coarse, fit_autoregression(coarse, min(cfg.ar_order, len(coarse) // 3)), steps)
     t = dt * np.arange(1, round(cfg.horizon_s / dt) + 1)
     return np.sqrt(np.maximum(np.interp(t, step * np.arange(steps + 1), np.r_[coarse[-1], ahead]), 0.0))
 
