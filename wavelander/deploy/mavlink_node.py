@@ -14,6 +14,7 @@ the node holds. If the pilot switches the autopilot out of GUIDED/OFFBOARD, the 
 
 from __future__ import annotations
 
+import json
 import os
 import time
 from collections.abc import Callable
@@ -23,6 +24,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from wavelander.attitude import tilt_from_quat
+from wavelander.config import RootConfig
 from wavelander.config.deploy import DeployConfig
 from wavelander.config.vehicle import VehicleConfig
 from wavelander.deploy.estimator import PadFilter, pad_geometry
@@ -216,7 +218,7 @@ class Commander:
         if not self.engaged:
             return Decision(enu_to_ned([*v_xy, 0.0]), "wait", "aligning")
         v_z = float(self.policy.act(obs.astype(np.float32))[0])
-        return Decision(enu_to_ned([*v_xy, v_z]), "policy", f"h={state.h:.3f} m")
+        return Decision(enu_to_ned([*v_xy, v_z]), "policy", f"engaged: h={state.h:.3f} m")
 
     def lateral(self, error: np.ndarray, rate: np.ndarray) -> np.ndarray:
         """The paper's SE(2) PID v_xy = Kp e + Ki int(e) + Kd de/dt with the vehicle's gains, norm-limited."""
@@ -399,7 +401,7 @@ class OffboardNode:
             return self.result
         dt = self.commander.dt
         start = next_tick = time.monotonic()
-        last_mode = ""
+        last_kind = ""
         while time.monotonic() - start < self.cfg.max_duration_s:
             now = time.monotonic()
             self.link.poll(self.tel, now)
@@ -414,9 +416,10 @@ class OffboardNode:
                 self.result.outcome = "mode_changed"
                 return self.result
             decision = self.commander.tick(self.tel, now)
-            if decision.mode != last_mode:
+            kind = f"{decision.mode}: {decision.reason.split(':')[0]}"
+            if kind != last_kind:
                 self._event(f"{decision.mode}: {decision.reason}")
-                last_mode = decision.mode
+                last_kind = kind
             self._send(decision, fresh=decision.mode != "failsafe")
             self.result.ticks += 1
             self.result.failsafe_ticks += decision.mode == "failsafe"
@@ -426,3 +429,77 @@ class OffboardNode:
         self._event(f"no touchdown within {self.cfg.max_duration_s:.0f} s; holding")
         self._send(Decision(np.zeros(3), "wait", "timeout"), fresh=False)
         return self.result
+
+
+def gear_offset(config: RootConfig) -> np.ndarray:
+    """p_body->gear: the configured offset, or the lowest landing-gear point of the composed vehicle model."""
+    if config.deploy.gear_offset_m is not None:
+        return np.asarray(config.deploy.gear_offset_m, dtype=float)
+    from wavelander.sim.vehicle import load_vehicle
+
+    return load_vehicle(config.vehicle, config.eval.physics_dt).gear_point
+
+
+def build_node(config: RootConfig, log: Callable[[str], None] = print) -> OffboardNode:
+    """The node of a composed config: its policy (checked against control_dt), link, gains and alignment rule."""
+    from wavelander.policy import load_policy
+
+    cfg = config.deploy
+    policy = load_policy(cfg.policy, config.output_dir)
+    if abs(policy.control_dt - config.control_dt) > 1e-9:
+        raise WavelanderError(
+            f"the policy was trained at control_dt={policy.control_dt} s, this run uses {config.control_dt} s",
+            fix=f"run with control_dt={policy.control_dt}",
+        )
+    e = config.eval
+    commander = Commander(
+        cfg,
+        policy,
+        config.vehicle,
+        gear_offset(config),
+        config.control_dt,
+        e.align_radius_m,
+        e.align_speed_mps,
+        e.align_hold_s,
+    )
+    smooth, rates = commander.filter.lag_s
+    log(
+        f"tag filter lag at {cfg.tag_period_s * 1000:.0f} ms per measurement: {smooth * 1000:.0f} ms on h and tilt, "
+        f"{rates * 1000:.0f} ms on their rates"
+    )
+    return OffboardNode(Link(cfg.connect), commander, cfg, log)
+
+
+def write_flight(result: FlightResult, ctx: Any) -> dict:
+    """flight.json in the run folder and the flight's counts as MLflow metrics."""
+    summary = {
+        "outcome": result.outcome,
+        "events": result.events,
+        "ticks": result.ticks,
+        "policy_ticks": result.policy_ticks,
+        "failsafe_ticks": result.failsafe_ticks,
+        "setpoints": len(result.setpoints),
+        "stale_descents": sum(1 for _, mode, v in result.setpoints if mode == "failsafe" and v[2] > 0),
+    }
+    path = ctx.run_dir / "flight.json"
+    path.write_text(json.dumps(summary, indent=2))
+    ctx.log_metrics({k: float(v) for k, v in summary.items() if isinstance(v, int)})
+    ctx.log_artifact(path)
+    return summary
+
+
+def fly(config: RootConfig, ctx: Any, **options: Any) -> None:
+    """Stage `fly`: land with the exported policy over the MAVLink link of config.deploy (options override it:
+    connect, policy, autopilot, arm, failsafe)."""
+    for key, value in options.items():
+        if value is not None:
+            setattr(config.deploy, key, value)
+    node = build_node(config, ctx.console.print)
+    try:
+        result = node.fly()
+    finally:
+        node.link.close()
+    summary = write_flight(result, ctx)
+    if result.outcome in ("mode_refused", "arming_refused"):
+        raise WavelanderError(f"no landing: {result.events[-1]}", fix="check the autopilot's mode and arming checks")
+    ctx.console.print(f"flight outcome: {summary['outcome']} ({summary['policy_ticks']} policy ticks)")

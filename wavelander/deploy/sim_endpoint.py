@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import heapq
 import itertools
+import json
 import threading
 import time
 from dataclasses import dataclass, field
@@ -20,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from wavelander.config import RootConfig
 from wavelander.config.deploy import MavlinkSimConfig
 from wavelander.deploy.frames import FLU_FRD, enu_to_ned, flu_to_frd, mat_to_quat, ned_to_enu, quat_enu_to_attitude
 from wavelander.deploy.mavlink_node import (
@@ -37,7 +39,7 @@ from wavelander.deploy.mavlink_node import (
     VELOCITY_ONLY_MASK,
     open_connection,
 )
-from wavelander.deploy.plant import Plant
+from wavelander.deploy.plant import CascadePlant, Plant
 
 MAV_RESULT_DENIED = 2
 MAV_RESULT_UNSUPPORTED = 3
@@ -227,3 +229,74 @@ def _small_rotation(axis_angle: np.ndarray) -> np.ndarray:
     k = axis_angle / angle
     skew = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
     return np.eye(3) + np.sin(angle) * skew + (1 - np.cos(angle)) * skew @ skew
+
+
+def build_endpoint(config: RootConfig) -> MavlinkEndpoint:
+    """The endpoint of a composed config: the composed vehicle and wave, the episode of deploy.sim.wave_seed."""
+    sim = config.deploy.sim
+    plant = CascadePlant(config, sim.init_height_m, tuple(sim.init_offset_m), sim.wave_seed, sim.duration_s)
+    return MavlinkEndpoint(plant, sim, plant.model.gear_point, seed=config.seed)
+
+
+def write_report(report: EndpointReport, ctx: Any) -> dict:
+    """endpoint.json in the run folder; touchdown metrics and counts to MLflow."""
+    summary = {
+        "touchdown": report.touchdown,
+        "setpoints_accepted": report.setpoints_accepted,
+        "setpoints_rejected": report.setpoints_rejected,
+        "descent_setpoints": report.descent_setpoints,
+        "hold_steps": report.holds,
+        "commands": report.commands,
+        "track": report.track,
+    }
+    path = ctx.run_dir / "endpoint.json"
+    path.write_text(json.dumps(summary, indent=2))
+    metrics = {k: float(v) for k, v in summary.items() if isinstance(v, int)}
+    if report.touchdown is not None:
+        metrics.update({f"td_{k}": float(v) for k, v in report.touchdown.items() if not isinstance(v, str)})
+    ctx.log_metrics(metrics)
+    ctx.log_artifact(path)
+    return summary
+
+
+def sim_mavlink(config: RootConfig, ctx: Any, with_node: bool = False, **options: Any) -> None:
+    """Stage `sim-mavlink`: serve our MuJoCo vehicle over MAVLink (options override config.deploy.sim: connect,
+    autopilot, latency_s, loss). with_node also runs `fly` against it in this process, over loopback UDP."""
+    for key, value in options.items():
+        if value is not None:
+            setattr(config.deploy.sim, key, value)
+    endpoint = build_endpoint(config)
+    ctx.console.print(
+        f"MAVLink-in-the-loop against wavelander's own {config.vehicle.name} model (not ArduPilot/PX4 SITL), "
+        f"posing as {config.deploy.sim.autopilot} on {config.deploy.sim.connect}"
+    )
+    if with_node:
+        from wavelander.deploy.mavlink_node import build_node, write_flight
+
+        holder: dict[str, EndpointReport] = {}
+        stop = threading.Event()
+        thread = threading.Thread(target=lambda: holder.update(report=endpoint.serve(stop)), daemon=True)
+        thread.start()
+        node = build_node(config, ctx.console.print)
+        try:
+            write_flight(node.fly(), ctx)
+        finally:
+            node.link.close()
+            thread.join(
+                timeout=2.0 if endpoint.plant.touchdown else 0.0
+            )  # it lingers 1 s after touchdown for the disarm
+            stop.set()
+            thread.join(timeout=5.0)
+        report = holder["report"]
+    else:
+        report = endpoint.serve()
+    summary = write_report(report, ctx)
+    td = summary["touchdown"]
+    if td is None:
+        ctx.console.print("no touchdown")
+    else:
+        ctx.console.print(
+            f"touchdown after {td['time_to_touchdown']:.2f} s: theta_td {td['theta_td']:.3f} rad "
+            f"({'success' if td['success'] else 'failure'}), impact {td['impact_speed']:.2f} m/s, "
+            f"lateral offset {td['lateral_offset'] * 100:.1f} cm"
+        )

@@ -1,0 +1,153 @@
+"""The offboard node against `sim-mavlink` over loopback UDP: a landing with touchdown metrics, and the faults.
+
+The endpoint is MAVLink-in-the-loop against wavelander's own MuJoCo vehicle, not ArduPilot or PX4 SITL. Each
+test runs both ends in real time (a few seconds) on 127.0.0.1 only, on a free port.
+"""
+
+from __future__ import annotations
+
+import json
+import socket
+import threading
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("pymavlink")
+torch = pytest.importorskip("torch")
+
+from wavelander.config import compose  # noqa: E402
+from wavelander.config.deploy import DeployConfig  # noqa: E402
+from wavelander.deploy.mavlink_node import build_node  # noqa: E402
+from wavelander.deploy.sim_endpoint import build_endpoint  # noqa: E402
+
+
+class SlowingDescent(torch.nn.Module):
+    """A GRU policy with the exported signature whose action descends and slows near the pad: v = -(0.5 h + 0.15)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.gru = torch.nn.GRU(4, 8, 1)
+
+    def forward(self, obs: torch.Tensor, hidden: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        out, hidden = self.gru(obs.unsqueeze(0), hidden)
+        return -(0.5 * obs[:, :1] + 0.15) + 0.0 * out[0, :, :1], hidden
+
+
+@pytest.fixture(scope="module")
+def policy_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    folder = tmp_path_factory.mktemp("policy") / "exported"
+    folder.mkdir()
+    torch.jit.script(SlowingDescent()).save(str(folder / "policy.pt"))
+    meta = {
+        "observation": ["h", "hdot", "tilt", "tilt_rate"],
+        "units": ["m", "m/s", "rad", "rad/s"],
+        "action_clip": 0.45,
+        "control_dt": 0.02,
+        "rnn_hidden_dim": 8,
+        "rnn_num_layers": 1,
+        "obs_size": 4,
+    }
+    (folder / "policy.json").write_text(json.dumps(meta))
+    return folder
+
+
+def free_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def flight(policy_dir: Path, tmp_path: Path, node: dict | None = None, sim: dict | None = None):
+    """Serve the endpoint in a thread, fly the node against it, and return (flight result, endpoint report)."""
+    config = compose(["wave.tilt_bound_deg=2", "wave.heave_bound_m=0.02", f"output_dir={tmp_path}"])
+    config.deploy = DeployConfig()
+    port = free_port()
+    config.deploy.connect = f"udpin:127.0.0.1:{port}"
+    config.deploy.policy = str(policy_dir)
+    config.deploy.max_duration_s = 12.0
+    config.deploy.command_timeout_s = 1.0
+    config.deploy.sim.connect = f"udpout:127.0.0.1:{port}"
+    config.deploy.sim.init_height_m = 0.8
+    config.deploy.sim.duration_s = 20.0
+    for key, value in (node or {}).items():
+        setattr(config.deploy, key, value)
+    for key, value in (sim or {}).items():
+        setattr(config.deploy.sim, key, value)
+    endpoint = build_endpoint(config)
+    holder = {}
+    stop = threading.Event()
+    thread = threading.Thread(target=lambda: holder.update(report=endpoint.serve(stop)), daemon=True)
+    thread.start()
+    node_ = build_node(config, log=lambda _: None)
+    try:
+        result = node_.fly()
+    finally:
+        node_.link.close()
+        thread.join(timeout=2.0 if endpoint.plant.touchdown else 0.0)  # it lingers 1 s after touchdown for the disarm
+        stop.set()
+        thread.join(timeout=5.0)
+    return result, holder["report"]
+
+
+def stale_descents(result) -> int:
+    return sum(1 for _, mode, v in result.setpoints if mode == "failsafe" and v[2] > 0)
+
+
+@pytest.mark.parametrize("autopilot", ["ardupilot", "px4"])
+def test_node_lands_through_the_socket_with_good_touchdown_metrics(policy_dir, tmp_path, autopilot):
+    result, report = flight(policy_dir, tmp_path, sim={"autopilot": autopilot})
+    assert result.outcome == "landed", result.events
+    assert result.policy_ticks > 50
+    assert report.setpoints_rejected == 0  # every setpoint had the velocity-only mask in LOCAL_NED
+    assert report.descent_setpoints > 0
+    td = report.touchdown
+    assert td is not None and td["contact"] == "gear"
+    assert td["success"] and td["theta_td"] <= 0.10
+    assert td["lateral_offset"] < 0.04  # aligned from a 0.18 m start before descending
+    assert 0.05 < td["impact_speed"] < 0.4  # the policy's slowing descent, v = -(0.5 h + 0.15) -> 0.15 m/s
+    assert (400, 0) in report.commands  # disarmed after touchdown
+
+
+def test_lost_tag_mid_descent_climbs_and_never_sends_a_descent(policy_dir, tmp_path):
+    result, report = flight(policy_dir, tmp_path, node={"max_duration_s": 5.0}, sim={"tag_dropout_after_s": 3.0})
+    assert result.outcome == "timeout"
+    assert any("tag estimate stale" in e for e in result.events)
+    assert result.failsafe_ticks > 20
+    assert stale_descents(result) == 0
+    assert report.touchdown is None
+    after = [h for t, h, _ in report.track if t > 3.6]
+    assert after[-1] > after[0]  # climbing away from the deck
+
+
+def test_lost_link_is_reported_and_the_node_keeps_commanding_the_failsafe(policy_dir, tmp_path):
+    result, _ = flight(policy_dir, tmp_path, node={"max_duration_s": 5.0}, sim={"link_dropout_after_s": 2.5})
+    assert any("link lost" in e or "vehicle state stale" in e for e in result.events)
+    assert result.failsafe_ticks > 50
+    assert stale_descents(result) == 0
+
+
+def test_refused_mode_is_reported_and_nothing_descends(policy_dir, tmp_path):
+    result, report = flight(policy_dir, tmp_path, sim={"refuse_mode": True, "duration_s": 4.0})
+    assert result.outcome == "mode_refused"
+    assert "refused the GUIDED mode" in result.events[-1]
+    assert report.descent_setpoints == 0
+    assert report.touchdown is None
+
+
+def test_refused_arming_is_reported_and_nothing_descends(policy_dir, tmp_path):
+    result, report = flight(
+        policy_dir, tmp_path, node={"arm": True}, sim={"start_armed": False, "refuse_arm": True, "duration_s": 4.0}
+    )
+    assert result.outcome == "arming_refused"
+    assert "refused arming" in result.events[-1]
+    assert report.descent_setpoints == 0
+
+
+@pytest.mark.slow
+def test_lands_through_latency_and_loss(policy_dir, tmp_path):
+    result, report = flight(policy_dir, tmp_path, sim={"latency_s": 0.03, "loss": 0.05})
+    assert result.outcome == "landed", result.events
+    assert report.touchdown["success"]
+    assert np.isfinite(report.touchdown["impact_speed"])

@@ -1,0 +1,149 @@
+"""The offboard node's decisions and the tag transform chain, without sockets: every safety rule on its own."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from wavelander.attitude import quat_from_roll_pitch, tilt_from_quat
+from wavelander.config.deploy import DeployConfig
+from wavelander.config.vehicle import VehicleConfig
+from wavelander.deploy.estimator import DOWNWARD_CAMERA, R_TAG_PAD, Extrinsics, PadFilter, pad_geometry, tag_in_body
+from wavelander.deploy.frames import euler_to_mat, quat_to_mat
+from wavelander.deploy.mavlink_node import Commander, Telemetry, guard_setpoint
+
+DT = 0.02
+GEAR = np.array([0.0, 0.0, -0.05])
+
+
+class DescendPolicy:
+    """Always asks to descend at 0.4 m/s: any descent that reaches a setpoint came from here."""
+
+    control_dt = DT
+
+    def __init__(self) -> None:
+        self.resets = 0
+
+    def reset(self, n: int) -> None:
+        self.resets += 1
+
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        assert obs.shape == (1, 4)
+        return np.array([-0.4])
+
+
+def make_commander(**changes) -> tuple[Commander, DescendPolicy]:
+    cfg = DeployConfig(**changes)
+    policy = DescendPolicy()
+    return Commander(cfg, policy, VehicleConfig(), GEAR, DT, 0.05, 0.1, 0.0), policy
+
+
+def telemetry_over_pad(now: float, height: float = 1.0, stamp: float = 0.0) -> Telemetry:
+    """Fresh telemetry of a level vehicle right above a level pad, gear `height` above it."""
+    tel = Telemetry(last_message=now, heartbeat_time=now, position_time=now, attitude_time=now, tag_time=now)
+    tel.tag_stamp = stamp
+    tel.tag_position = np.array([0.0, 0.0, -(height + 0.05)])
+    return tel
+
+
+def fly_fresh(commander: Commander, ticks: int, start: float = 0.0, height: float = 1.0):
+    decisions = []
+    for k in range(ticks):
+        now = start + k * DT
+        decisions.append(commander.tick(telemetry_over_pad(now, height, stamp=now), now))
+    return decisions
+
+
+def test_fresh_estimate_lets_the_policy_descend_after_warm_up_in_ned_signs():
+    commander, policy = make_commander()
+    decisions = fly_fresh(commander, 10)
+    assert [d.mode for d in decisions[:2]] == ["wait", "wait"]  # warming up: no descent
+    assert all(d.v_ned[2] == 0 for d in decisions[:2])
+    assert decisions[-1].mode == "policy"
+    assert decisions[-1].v_ned[2] == pytest.approx(0.4)  # ENU -0.4 m/s is NED +0.4 (down)
+    assert policy.resets == 1  # the GRU starts afresh at engagement
+
+
+@pytest.mark.parametrize(("failsafe", "expected_down"), [("climb", -0.3), ("hold", 0.0)], ids=["climb", "hold"])
+def test_stale_tag_commands_the_failsafe_and_never_descends(failsafe, expected_down):
+    commander, _ = make_commander(failsafe=failsafe, climb_speed_mps=0.3)
+    fly_fresh(commander, 10)
+    tel = telemetry_over_pad(0.2, stamp=0.2)
+    later = 0.2 + commander.cfg.tag_timeout_s + 0.01
+    tel.last_message = tel.position_time = tel.attitude_time = later  # the vehicle streams, the tag is gone
+    decision = commander.tick(tel, later)
+    assert decision.mode == "failsafe"
+    assert "tag" in decision.reason
+    assert decision.v_ned == pytest.approx([0.0, 0.0, expected_down])
+
+
+def test_stale_vehicle_state_and_lost_link_are_failsafes_with_their_reason():
+    commander, _ = make_commander()
+    tel = telemetry_over_pad(0.0)
+    assert "vehicle state stale" in commander.tick(tel, 0.3).reason
+    assert "link lost" in commander.tick(tel, 2.0).reason
+
+
+def test_after_a_gap_the_node_warms_up_and_realigns_before_descending_again():
+    commander, policy = make_commander()
+    fly_fresh(commander, 10)
+    assert commander.tick(telemetry_over_pad(0.2, stamp=0.2), 1.0).mode == "failsafe"
+    again = fly_fresh(commander, 10, start=1.0)
+    assert again[0].mode == "wait" and again[0].v_ned[2] <= 0
+    assert again[-1].mode == "policy"
+    assert policy.resets == 2
+
+
+def test_a_vehicle_off_the_pad_aligns_before_descending():
+    commander, _ = make_commander()
+    for k in range(20):
+        now = k * DT
+        tel = telemetry_over_pad(now, stamp=now)
+        tel.tag_position = np.array([0.0, 0.3, -1.05])  # pad 0.3 m to the vehicle's left: north when yaw is 0
+        decision = commander.tick(tel, now)
+        assert decision.mode == "wait"
+        assert decision.v_ned[2] == 0.0
+    assert decision.v_ned[1] == pytest.approx(0.0)
+    assert decision.v_ned[0] > 0  # towards the pad: north in NED (level vehicle facing east in ENU)
+
+
+def test_guard_clamps_descent_only_on_stale_data():
+    assert guard_setpoint([0.1, 0.2, 0.5], fresh=False) == pytest.approx([0.1, 0.2, 0.0])
+    assert guard_setpoint([0.1, 0.2, 0.5], fresh=True) == pytest.approx([0.1, 0.2, 0.5])
+    assert guard_setpoint([0.0, 0.0, -0.3], fresh=False) == pytest.approx([0.0, 0.0, -0.3])
+
+
+def test_transform_chain_recovers_height_tilt_and_lateral_error_of_a_tilted_vehicle():
+    """A vehicle rolled and pitched above a tilted pad: build the camera's view from the truth, then invert it."""
+    r_world_body = euler_to_mat(0.15, -0.1, 0.7)
+    body = np.array([0.2, -0.1, 1.3])
+    gear_world = body + r_world_body @ GEAR
+    pad_position = np.array([0.05, 0.1, 0.2])
+    pad_quat = np.asarray(quat_from_roll_pitch(np.float64(0.2), np.float64(-0.12)))
+    r_world_pad = quat_to_mat(pad_quat)
+    ext = Extrinsics(r_body_cam=DOWNWARD_CAMERA, p_body_cam=np.array([0.03, 0.0, -0.02]))
+    r_world_cam = r_world_body @ ext.r_body_cam
+    cam_world = body + r_world_body @ ext.p_body_cam
+    p_cam_tag = r_world_cam.T @ (pad_position - cam_world)
+    r_cam_tag = r_world_cam.T @ r_world_pad @ R_TAG_PAD
+    r_body_pad, p_body_tag = tag_in_body(r_cam_tag, p_cam_tag, ext)
+    g = pad_geometry(p_body_tag, r_body_pad, r_world_body, GEAR)
+    assert g.h == pytest.approx(gear_world[2] - pad_position[2], abs=1e-12)
+    assert g.lateral_error == pytest.approx(pad_position[:2] - body[:2], abs=1e-12)
+    assert tilt_from_quat(g.pad_quat) == pytest.approx(tilt_from_quat(pad_quat), abs=1e-12)
+
+
+def test_filter_lag_matches_its_stated_value_and_rates_converge():
+    period, alpha = 1 / 30, 0.5
+    f = PadFilter(alpha, period)
+    speed = -0.3
+    for k in range(200):
+        t = k * period
+        geometry = pad_geometry(np.array([0.0, 0.0, -(1.0 + speed * t) - 0.05]), np.eye(3), np.eye(3), GEAR)
+        state = f.update(t, geometry)
+    lag_h, lag_rate = f.lag_s
+    assert lag_h == pytest.approx(period * (1 - alpha) / alpha)
+    assert state.hdot == pytest.approx(speed, rel=1e-6)
+    measured_lag = (state.h - (1.0 + speed * state.t)) / -speed
+    assert measured_lag == pytest.approx(lag_h, rel=1e-3)
+    assert lag_rate > lag_h
