@@ -21,6 +21,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from wavelander.config import RootConfig, compose
 from wavelander.config.vehicle import VehicleConfig
 from wavelander.config.wave import WaveConfig
+from wavelander.errors import CheckpointError
 from wavelander.evaluation import figures
 from wavelander.evaluation.metrics import paired_test, summarise_cell
 from wavelander.evaluation.protocol import (
@@ -33,6 +34,7 @@ from wavelander.evaluation.protocol import (
     wave_track,
 )
 from wavelander.evaluation.strategies import DISPLAY_NAMES, STRATEGIES, check_strategies
+from wavelander.policy import find_policy, load_policy
 from wavelander.sim.vehicle import load_vehicle
 
 
@@ -85,12 +87,8 @@ def run_grid(
         check_rates(config, wave.dt)
     shared: dict[str, object] = {}
     if any(STRATEGIES[s].needs_policy for s in e.strategies):
-        from wavelander.policy import load_policy
-
         policy = load_policy(e.policy, config.output_dir)
         if abs(policy.control_dt - config.control_dt) > 1e-9:
-            from wavelander.errors import CheckpointError
-
             raise CheckpointError(
                 f"{policy.path} runs at control_dt={policy.control_dt}, this evaluation at {config.control_dt}",
                 fix=f"set control_dt={policy.control_dt}",
@@ -227,6 +225,11 @@ def evaluate(config: RootConfig, ctx: Any) -> None:
     vehicles, waves = cell_configs(config, list(getattr(ctx, "overrides", [])))
     out = Path(ctx.run_dir)
     rows, traces, wall = run_grid(config, vehicles, waves, out, ctx.console)
+    policy = (
+        str(find_policy(config.eval.policy, config.output_dir))
+        if any(STRATEGIES[s].needs_policy for s in config.eval.strategies)
+        else None
+    )
     wave_names = [w.name for w in waves]
     vehicle_names = [v.name for v in vehicles]
     cells = summarise(rows, config)
@@ -237,6 +240,7 @@ def evaluate(config: RootConfig, ctx: Any) -> None:
         "vehicles": vehicle_names,
         "waves": wave_names,
         "strategies": list(config.eval.strategies),
+        "policy": policy,
         "success_threshold": config.eval.success_threshold,
         "episodes": len(rows),
         "wall_s": wall,
@@ -265,14 +269,6 @@ def evaluate(config: RootConfig, ctx: Any) -> None:
             metrics[f"{prefix}.theta_td_median"] = median
         if "mcnemar_vs_constant" in cell:
             metrics[f"{prefix}.mcnemar_p"] = cell["mcnemar_vs_constant"]["p_value"]
-    ctx.log_params(
-        {
-            "eval.seeds": config.eval.seeds,
-            "eval.vehicles": ",".join(vehicle_names),
-            "eval.waves": ",".join(wave_names),
-            "eval.strategies": ",".join(config.eval.strategies),
-        }
-    )
     ctx.log_metrics(metrics)
     for name in (
         "episodes.csv",
