@@ -1,0 +1,109 @@
+"""tag36h11 bitmaps and the tag estimator on rendered MuJoCo frames (skipped without pupil-apriltags or GL).
+
+The rendered-frame check runs in a child process with MUJOCO_GL=egl: MuJoCo binds its GL backend when it is
+first imported, which other tests in the session may already have done without it.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from wavelander.deploy.tags import CODES, tag_cells, tag_image
+
+CASES = [
+    # gear height h (m), pad roll, pad pitch, vehicle roll, pitch, yaw (rad), lateral offset of the body (m)
+    (1.0, 0.0, 0.0, 0.0, 0.0, 0.0, (0.0, 0.0)),
+    (0.5, 0.15, -0.1, 0.05, 0.08, 0.4, (0.1, -0.05)),
+    (1.5, 0.25, 0.2, -0.1, 0.05, -1.0, (-0.2, 0.1)),
+    (0.25, 0.1, 0.1, 0.0, 0.0, 2.0, (0.02, 0.01)),
+]
+
+
+def test_bitmap_has_the_family_layout_and_differs_by_id():
+    cells = tag_cells(0)
+    assert cells.shape == (10, 10)
+    assert (cells[0] == 255).all() and (cells[:, 0] == 255).all()  # white outer ring
+    assert (cells[1, 1:9] == 0).all() and (cells[1:9, 8] == 0).all()  # black ring
+    assert int((cells[2:8, 2:8] == 255).sum()) == bin(CODES[0]).count("1")  # one white cell per set bit
+    assert not np.array_equal(tag_cells(0), tag_cells(1))
+    with pytest.raises(ValueError, match="not in wavelander's table"):
+        tag_cells(99)
+
+
+@pytest.mark.parametrize("tag_id", sorted(CODES))
+def test_generated_bitmap_decodes_as_its_id_with_no_bit_errors(tag_id):
+    apriltags = pytest.importorskip("pupil_apriltags")
+    image = np.full((300, 300), 255, dtype=np.uint8)
+    image[50:250, 50:250] = tag_image(tag_id, 20)
+    found = apriltags.Detector(families="tag36h11").detect(image)
+    assert [(d.tag_id, d.hamming) for d in found] == [(tag_id, 0)]
+
+
+def rendered_errors() -> list[dict]:
+    """Render each case from the onboard camera, estimate, and compare with the truth (child process only)."""
+    from wavelander.attitude import quat_from_roll_pitch, tilt_from_quat
+    from wavelander.config import compose
+    from wavelander.config.deploy import DeployConfig
+    from wavelander.deploy.estimator import pad_geometry
+    from wavelander.deploy.frames import euler_to_mat, quat_to_mat
+    from wavelander.deploy.perception import TagDetector, extrinsics
+    from wavelander.deploy.render import RenderScene
+    from wavelander.sim.vehicle import load_vehicle
+
+    config = compose([])
+    config.deploy = DeployConfig()
+    scene = RenderScene(config)
+    detector = TagDetector(0, config.deploy.tag_size_m, scene.intrinsics, extrinsics(config.deploy))
+    gear = load_vehicle(config.vehicle, config.eval.physics_dt).gear_point
+    out = []
+    for h, pad_roll, pad_pitch, roll, pitch, yaw, offset in CASES:
+        pad_quat = np.asarray(quat_from_roll_pitch(np.float64(pad_roll), np.float64(pad_pitch)))
+        r_body = euler_to_mat(roll, pitch, yaw)
+        pad = np.array([0.0, 0.0, 0.1])
+        body = np.array([offset[0], offset[1], pad[2] + h - (r_body @ gear)[2]])
+        scene.show(body, r_body, pad, quat_to_mat(pad_quat))
+        seen = detector.measure(scene.onboard_gray())
+        if seen is None:
+            out.append({"h": h, "seen": False})
+            continue
+        g = pad_geometry(seen[1], seen[0], r_body, gear)
+        out.append(
+            {
+                "h": h,
+                "seen": True,
+                "h_error": abs(g.h - h),
+                "tilt_error": abs(float(tilt_from_quat(g.pad_quat)) - float(tilt_from_quat(pad_quat))),
+                "lateral_error": float(np.hypot(*(g.lateral_error - (pad[:2] - body[:2])))),
+            }
+        )
+    return out
+
+
+def test_estimator_error_bounds_on_rendered_frames():
+    pytest.importorskip("pupil_apriltags")
+    env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl"), "OMP_NUM_THREADS": "1"}
+    child = subprocess.run([sys.executable, __file__], env=env, capture_output=True, text=True, timeout=120)
+    if child.returncode == 77:
+        pytest.skip(f"no offscreen GL here: {child.stdout.strip()}")
+    assert child.returncode == 0, child.stderr[-2000:]
+    results = json.loads(child.stdout.strip().splitlines()[-1])
+    assert all(r["seen"] for r in results), results
+    for r in results:  # bounds at 320 x 240, 80 deg vertical field of view, a 0.2 m tag
+        assert r["h_error"] < 0.02, r
+        assert r["lateral_error"] < 0.01, r
+        assert r["tilt_error"] < 0.04, r
+
+
+if __name__ == "__main__":
+    from wavelander.deploy.render import gl_available
+
+    if not gl_available():
+        print(f"MUJOCO_GL={os.environ.get('MUJOCO_GL')}: no context")
+        sys.exit(77)
+    print(json.dumps(rendered_errors()))

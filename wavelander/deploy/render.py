@@ -1,0 +1,130 @@
+"""Offscreen rendering of a deploy flight: the vehicle's MJCF with a downward camera, a pad carrying a generated
+tag36h11 texture, and a chase camera, all added programmatically with mujoco.MjSpec (no MJCF file is edited).
+
+The render scene mirrors the dynamics' state (`show`); it never steps physics itself. Offscreen GL needs
+MUJOCO_GL=egl (or osmesa) in the environment before MuJoCo is first imported; `make_renderer` says so plainly.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import mujoco
+import numpy as np
+
+from wavelander.config import RootConfig
+from wavelander.deploy.frames import mat_to_quat
+from wavelander.deploy.perception import Intrinsics
+from wavelander.deploy.tags import BORDER_CELLS, TOTAL_CELLS, tag_image
+from wavelander.errors import WavelanderError
+from wavelander.sim.vehicle import vehicle_spec
+
+ONBOARD_FOVY_DEG = 80.0
+"""Vertical field of view of the simulated downward camera (wide, so the tag stays in view down to ~0.2 m)."""
+CV_TO_MUJOCO_CAMERA = np.diag([1.0, -1.0, -1.0])
+"""A MuJoCo camera looks along its -z with y up; the AprilTag (OpenCV) camera looks along +z with y down."""
+
+
+class RenderScene:
+    """The vehicle, its pad with the tag, an onboard and a chase camera; state copied in from any Plant."""
+
+    def __init__(self, config: RootConfig, width: int = 320, height: int = 240) -> None:
+        cfg = config.deploy
+        spec = vehicle_spec(config.vehicle, config.eval.physics_dt)
+        spec.visual.quality.shadowsize = 0
+        body = spec.worldbody.first_body()
+        r_body_mjcam = np.asarray(cfg.camera_rotation, dtype=float).reshape(3, 3) @ CV_TO_MUJOCO_CAMERA
+        body.add_camera(
+            name="onboard", pos=cfg.camera_position_m, quat=mat_to_quat(r_body_mjcam), fovy=ONBOARD_FOVY_DEG
+        )
+        spec.worldbody.add_camera(
+            name="chase",
+            pos=[1.6, -1.6, 1.4],
+            mode=mujoco.mjtCamLight.mjCAMLIGHT_TARGETBODY,
+            targetbody=body.name,
+            fovy=45,
+        )
+        spec.worldbody.add_light(pos=[0, 0, 4], dir=[0, 0, -1], castshadow=False, diffuse=[0.8, 0.8, 0.8])
+        spec.worldbody.add_geom(
+            type=mujoco.mjtGeom.mjGEOM_PLANE,
+            size=[5, 5, 0.1],
+            pos=[0, 0, -0.6],
+            rgba=[0.1, 0.25, 0.45, 1],
+            contype=0,
+            conaffinity=0,
+        )
+        _add_tag_pad(spec, config, cfg.tag_id, cfg.tag_size_m)
+        self.model = spec.compile()
+        self.data = mujoco.MjData(self.model)
+        self.renderer = make_renderer(self.model, width, height)
+        self.intrinsics = Intrinsics.from_fovy(ONBOARD_FOVY_DEG, width, height)
+
+    def show(self, position: np.ndarray, rotation: np.ndarray, pad_position: np.ndarray, pad_rotation: np.ndarray):
+        """Place the vehicle (body origin, body-to-world rotation) and the pad (reference point, rotation)."""
+        self.data.qpos[:3] = position
+        self.data.qpos[3:7] = mat_to_quat(rotation)
+        self.data.mocap_pos[0] = pad_position
+        self.data.mocap_quat[0] = mat_to_quat(pad_rotation)
+        mujoco.mj_kinematics(self.model, self.data)
+        mujoco.mj_camlight(self.model, self.data)
+
+    def render(self, camera: str) -> np.ndarray:
+        """RGB image [H, W, 3] uint8 from 'onboard' or 'chase'."""
+        self.renderer.update_scene(self.data, camera=camera)
+        return self.renderer.render()
+
+    def onboard_gray(self) -> np.ndarray:
+        """The onboard camera's grey image [H, W] uint8, as the tag detector takes it."""
+        return self.render("onboard").mean(axis=2).astype(np.uint8)
+
+
+def _add_tag_pad(spec: mujoco.MjSpec, config: RootConfig, tag_id: int, tag_size_m: float) -> None:
+    """A mocap pad (origin at the top-surface centre) with the tag as a thin textured box on top, image top +y."""
+    image = tag_image(tag_id, pixels_per_cell=16)
+    texture = spec.add_texture(
+        name="tag", type=mujoco.mjtTexture.mjTEXTURE_2D, width=image.shape[1], height=image.shape[0], nchannel=3
+    )
+    texture.data = np.repeat(image[:, :, None], 3, axis=2).tobytes()
+    material = spec.add_material(name="tag")
+    material.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = "tag"
+    half, thickness = config.eval.pad_half_size_m, config.eval.pad_thickness_m
+    pad = spec.worldbody.add_body(name="pad", mocap=True)
+    pad.add_geom(
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=[half, half, thickness / 2],
+        pos=[0, 0, -thickness / 2],
+        rgba=[0.55, 0.55, 0.55, 1],
+        contype=0,
+        conaffinity=0,
+    )
+    tag_half = tag_size_m * TOTAL_CELLS / BORDER_CELLS / 2
+    pad.add_geom(
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=[tag_half, tag_half, 1e-4],
+        pos=[0, 0, 1e-4],
+        material="tag",
+        contype=0,
+        conaffinity=0,
+    )
+
+
+def make_renderer(model: mujoco.MjModel, width: int, height: int) -> mujoco.Renderer:
+    """An offscreen renderer, or a one-line error saying how to get one."""
+    try:
+        return mujoco.Renderer(model, height, width)
+    except Exception as error:  # MuJoCo raises RuntimeError or a backend-specific error without a GL context
+        raise WavelanderError(
+            f"no offscreen OpenGL context ({str(error).splitlines()[0][:100]})",
+            fix="set MUJOCO_GL=egl (or osmesa) before starting, on a machine with EGL or OSMesa",
+        ) from None
+
+
+def gl_available() -> bool:
+    """Whether an offscreen context can be made here (for tests to skip cleanly)."""
+    try:
+        make_renderer(mujoco.MjModel.from_xml_string("<mujoco/>"), 16, 16).close()
+    except WavelanderError:
+        return False
+    return True
