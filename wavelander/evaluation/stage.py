@@ -94,10 +94,10 @@ def run_grid(
                 fix=f"set control_dt={policy.control_dt}",
             )
         shared = {s: policy for s in e.strategies if STRATEGIES[s].needs_policy}
-    if e.torch_threads:
+    if e.threads:
         import torch
 
-        torch.set_num_threads(e.torch_threads)
+        torch.set_num_threads(e.threads)
     loaded = {v.name: load_vehicle(v, e.physics_dt) for v in vehicles}
     tracks = {w.name: wave_track(config.seed, w, e.seeds, e.time_limit_s) for w in waves}
     starts = initial_conditions(config, e.seeds)
