@@ -1,0 +1,115 @@
+"""Recorded deck motion (wave.kind=replay): a user's CSV log replayed as the pad's heave, roll and pitch.
+
+One record yields many paired episodes: each episode starts at its own uniform random offset into the record,
+drawn from the episode's generator. Resampling onto the wave dt grid: sample k is the average of the linearly
+interpolated record over the wave step [k dt, (k + 1) dt] after the offset (computed exactly from the integral of
+the piecewise-linear record), so a log sampled faster than the wave rate is low-passed instead of aliased and a
+slower one is linearly interpolated (with a half-step, dt / 2, delay). The mean of each axis over the whole
+record is removed (a recorded heave has an arbitrary reference).
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from wavelander.config.deck import ReplayConfig
+from wavelander.errors import ConfigError
+
+HEAVE_TO_M = {"m": 1.0, "cm": 0.01, "mm": 0.001}
+"""Heave unit -> metres."""
+
+
+@dataclass(frozen=True)
+class Record:
+    """A deck-motion record in SI units, mean removed: time [N] in s (from 0) and pose [N, 3] (m, rad, rad)."""
+
+    time: np.ndarray
+    pose: np.ndarray
+
+    @property
+    def duration(self) -> float:
+        return float(self.time[-1])
+
+
+def load_record(cfg: ReplayConfig) -> Record:
+    """Read, convert and centre the CSV named by cfg.path; a ConfigError names what is missing or wrong."""
+    if not cfg.path:
+        raise ConfigError(
+            "wave.replay.path is not set", fix="give wave.replay.path=FILE.csv (wave=replay needs a record)"
+        )
+    path = Path(cfg.path)
+    if not path.is_file():
+        raise ConfigError(f"wave.replay.path: no file {path}", fix="point wave.replay.path at an existing CSV file")
+    with path.open(newline="") as handle:
+        rows = list(csv.reader(handle))
+    header = [name.strip() for name in rows[0]] if rows else []
+    axes = (cfg.heave_column, cfg.roll_column, cfg.pitch_column)
+    if not any(name in header for name in axes):
+        raise ConfigError(
+            f"{path.name} has none of the columns {', '.join(axes)} (it has: {', '.join(header) or 'nothing'})",
+            fix="name the columns in wave.replay.heave_column / roll_column / pitch_column",
+        )
+    has_time = cfg.time_column is not None and cfg.time_column in header
+    if not has_time and cfg.sample_rate_hz is None:
+        raise ConfigError(
+            f"{path.name} has no time column '{cfg.time_column}' and no sample rate is given",
+            fix="set wave.replay.time_column to its time column or wave.replay.sample_rate_hz",
+        )
+    try:
+        data = np.array([[float(x) for x in row] for row in rows[1:] if row], dtype=float).reshape(-1, len(header))
+    except ValueError:
+        raise ConfigError(
+            f"{path.name} has a non-numeric or ragged row", fix="give one header row, then numbers only"
+        ) from None
+    if len(data) < 2 or not np.isfinite(data).all():
+        raise ConfigError(f"{path.name} has fewer than two finite rows", fix="give a longer, complete record")
+    if has_time:
+        time = data[:, header.index(cfg.time_column)]
+        if np.any(np.diff(time) <= 0):
+            raise ConfigError(f"{path.name}: time is not strictly increasing", fix="sort the record by time")
+    else:
+        time = np.arange(len(data)) / cfg.sample_rate_hz
+    units = (HEAVE_TO_M[cfg.heave_unit],) + (1.0 if cfg.angle_unit == "rad" else np.pi / 180.0,) * 2
+    pose = np.zeros((len(data), 3))
+    for k, name in enumerate(axes):
+        if name in header:
+            pose[:, k] = data[:, header.index(name)] * units[k]
+    return Record(time=time - time[0], pose=pose - pose.mean(axis=0))
+
+
+def box_resample(time: np.ndarray, values: np.ndarray, t: np.ndarray, width: float) -> np.ndarray:
+    """Average [len(t), C] of the piecewise-linear signal values [N, C] over [t - width/2, t + width/2]."""
+    area = np.concatenate(
+        [np.zeros((1, values.shape[1])), np.cumsum(0.5 * (values[1:] + values[:-1]) * np.diff(time)[:, None], axis=0)]
+    )
+
+    def integral(x: np.ndarray) -> np.ndarray:
+        """Exact integral from time[0] to x of the piecewise-linear signal (quadratic inside each interval)."""
+        x = np.clip(x, time[0], time[-1])
+        k = np.clip(np.searchsorted(time, x, side="right") - 1, 0, len(time) - 2)
+        step = (x - time[k])[:, None]
+        slope = (values[k + 1] - values[k]) / (time[k + 1] - time[k])[:, None]
+        return area[k] + values[k] * step + 0.5 * slope * step**2
+
+    return (integral(t + width / 2) - integral(t - width / 2)) / width
+
+
+def replay_pose(cfg: ReplayConfig, dt: float, rngs: list[np.random.Generator], steps: int) -> np.ndarray:
+    """Pad pose [B, steps + 1, 3] of B episodes from the record, each from its own start offset (paired seeds)."""
+    record = load_record(cfg)
+    needed = (steps * dt + dt) / cfg.time_scale
+    spare = record.duration - needed
+    if spare < 0:
+        raise ConfigError(
+            f"{Path(cfg.path).name} lasts {record.duration:.1f} s of record; an episode needs {needed:.1f} s",
+            fix="give a longer record, or lower eval.time_limit_s or wave.replay.time_scale",
+        )
+    t = dt * np.arange(steps + 1) / cfg.time_scale
+    offsets = [rng.uniform(0.0, spare) if cfg.random_start else 0.0 for rng in rngs]
+    width = dt / cfg.time_scale
+    poses = [box_resample(record.time, record.pose, offset + width / 2 + t, width) for offset in offsets]
+    return cfg.amplitude_scale * np.stack(poses)

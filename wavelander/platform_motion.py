@@ -1,0 +1,35 @@
+"""One entry point for the pad's motion, whatever generates it (wave.kind).
+
+- multisine: the paper's model, exactly wave.sample_episode_params + wave.rollout (paired seeds unchanged);
+- spectrum: ship-like deck motion (wavelander.sea_spectrum);
+- replay: a recorded CSV (wavelander.motion_replay).
+
+Every kind draws episode i from rngs[i] alone and returns a WaveTrajectory at wave.dt whose rate is the forward
+difference of the pose, last one repeated, as wave.rollout defines it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from wavelander.config.wave import WaveConfig
+from wavelander.motion_replay import replay_pose
+from wavelander.sea_spectrum import spectrum_pose
+from wavelander.wave import WaveTrajectory, rollout, sample_episode_params
+
+
+def trajectory(pose: np.ndarray, dt: float) -> WaveTrajectory:
+    """WaveTrajectory of a pose [B, T + 1, 3] sampled every dt, with rollout's forward-difference rate."""
+    diff = np.diff(pose, axis=1) / dt
+    return WaveTrajectory(dt=dt, pose=pose, rate=np.concatenate([diff, diff[:, -1:]], axis=1))
+
+
+def platform_motion(wave_cfg: WaveConfig, rngs: list[np.random.Generator], steps: int) -> WaveTrajectory:
+    """Pad motion of len(rngs) episodes over `steps` wave steps, episode i from rngs[i] alone."""
+    if wave_cfg.kind == "multisine":
+        return rollout(sample_episode_params(wave_cfg, rngs), rngs, steps)
+    if wave_cfg.kind == "spectrum":
+        return trajectory(spectrum_pose(wave_cfg.sea, wave_cfg.dt, rngs, steps), wave_cfg.dt)
+    if wave_cfg.kind == "replay":
+        return trajectory(replay_pose(wave_cfg.replay, wave_cfg.dt, rngs, steps), wave_cfg.dt)
+    raise ValueError(f"unknown wave kind {wave_cfg.kind!r}")  # WaveConfig.check refuses it at compose time
