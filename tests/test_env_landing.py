@@ -106,9 +106,12 @@ def test_randomisation_stays_in_its_ranges_and_covers_them() -> None:
 
 
 def test_tilt_scale_shrinks_the_pad_tilt_of_new_episodes() -> None:
-    env = make(1024)
+    env = make(64)
     env.set_tilt_scale(0.25)
-    env._reset(torch.arange(1024))
+    for _ in range(150):
+        _, _, done, _ = env.step(torch.full((64, 1), -0.45))
+        if done.any():
+            assert env.wave_params.bound[done.bool(), 1].max().item() <= math.radians(60) * 0.25 + 1e-6
     assert env.wave_params.bound[:, 1].max().item() <= math.radians(60) * 0.25 + 1e-6
 
 

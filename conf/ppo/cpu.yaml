@@ -3,7 +3,7 @@
 name: cpu
 num_envs: 1024
 num_steps_per_env: 32
-max_iterations: 400
+max_iterations: 300
 actor_hidden_dims: [128, 64]
 critic_hidden_dims: [256, 128]
 rnn_hidden_dim: 64
@@ -26,4 +26,4 @@ max_grad_norm: 1.0
 save_interval: 25
 validation_interval: 20
 validation_episodes: 256
-torch_threads: 2
+torch_threads: 1

@@ -12,7 +12,8 @@ Model, per environment:
 - h = z - heave is the gear-to-pad vertical distance (the pad reference is its centre, which the 1-D model sits
   above), hdot = v - heave rate (the rate over the last wave step, the slope of the piecewise-linear pad motion).
 - Reward: the paper's four terms (training/reward.py), times control_dt when env.reward_times_dt (Isaac Lab's
-  convention); extras["log"] carries each term's episode sum in the paper's units.
+  convention); extras["log"] carries each term's episode sum in the paper's units. The action-rate term uses
+  the clipped command (what the vehicle receives), so differences of the raw action beyond the clip cost nothing.
 - Contact when h <= 0 at the end of a control step: the episode terminates there and the touchdown is scored with
   the tilt and hdot of that step. The time limit env.episode_length_s is reported as a time-out.
 

@@ -74,8 +74,9 @@ class Trainer:
         self.last_validation: dict[str, float] | None = None
         self.history: list[dict[str, float]] = []
         self.started = time.monotonic()
-        self.env = LandingEnv(config, config.ppo.num_envs, ctx.device, seed=config.seed, tilt_scale=1.0)
-        self.env.set_tilt_scale(self.curriculum.scale)
+        self.env = LandingEnv(
+            config, config.ppo.num_envs, ctx.device, seed=config.seed, tilt_scale=self.curriculum.scale
+        )
         sink = _Sink()
         with contextlib.redirect_stdout(sink):
             self.runner = WavelanderRunner(
@@ -100,6 +101,7 @@ class Trainer:
         checkpoint = resolve_checkpoint(source, self.config, prefer_best=False)
         infos = self.runner.load(str(checkpoint))
         self.curriculum.load_state_dict(infos["curriculum"])
+        self.env.set_tilt_scale(self.curriculum.scale)
         self.best_success = float(infos["best_success"])
         self.best_iteration = int(infos["best_iteration"])
         best = checkpoint.parent / BEST
