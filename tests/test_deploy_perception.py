@@ -59,7 +59,7 @@ def rendered_errors() -> list[dict]:
     config = compose([])
     config.deploy = DeployConfig()
     scene = RenderScene(config)
-    detector = TagDetector(0, config.deploy.tag_size_m, scene.intrinsics, extrinsics(config.deploy))
+    detector = TagDetector(config.deploy.tags, scene.intrinsics, extrinsics(config.deploy))
     gear = load_vehicle(config.vehicle, config.eval.physics_dt).gear_point
     out = []
     for h, pad_roll, pad_pitch, roll, pitch, yaw, offset in CASES:

@@ -60,6 +60,26 @@ class MavlinkSimConfig:
 
 
 @dataclass
+class PadTag:
+    """One tag36h11 on the pad: a large one seen from high up, a small one at the centre for the last decimetres."""
+
+    id: int = bounded(0, ge=0)
+    """tag36h11 id (wavelander.deploy.tags holds ids 0-3)."""
+    size_m: float = bounded(0.2, gt=0.0)
+    """Edge of the tag's black square, in metres."""
+    x_m: float = 0.0
+    """Tag centre on the pad surface along the pad's x axis, from the pad reference point, in metres."""
+    y_m: float = 0.0
+    """Tag centre along the pad's y axis, in metres."""
+
+
+def default_tags() -> list[PadTag]:
+    """A 0.2 m tag 0.25 m off centre (in view from about 0.35 m up to 2.5 m at 320 x 240, 80 deg) and a 0.05 m
+    tag at the centre (in view from about 0.6 m down to 0.05 m), so one is always seen while aligned."""
+    return [PadTag(id=0, size_m=0.2, x_m=0.0, y_m=-0.25), PadTag(id=1, size_m=0.05, x_m=0.0, y_m=0.0)]
+
+
+@dataclass
 class DeployConfig:
     """`wavelander fly`: the offboard node that runs an exported policy above a MAVLink autopilot."""
 
@@ -93,10 +113,8 @@ class DeployConfig:
     """P_body->cam: camera centre in the body frame (FLU), metres."""
     camera_rotation: list[float] = field(default_factory=lambda: [0.0, -1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, -1.0])
     """R_body_cam row-major (camera x right, y down, z optical); default: looking down, image top to the nose."""
-    tag_id: int = bounded(0, ge=0)
-    """tag36h11 id on the pad."""
-    tag_size_m: float = bounded(0.2, gt=0.0)
-    """Edge of the tag's black square, in metres."""
+    tags: list[PadTag] = field(default_factory=default_tags)
+    """The tags on the pad; the estimate comes from the one seen largest in the image."""
     heartbeat_timeout_s: float = bounded(5.0, gt=0.0)
     """Wait this long for the autopilot's first HEARTBEAT."""
     command_timeout_s: float = bounded(3.0, gt=0.0)
@@ -116,4 +134,6 @@ class DeployConfig:
             return ["camera_position_m", "camera_rotation"], "need 3 and 9 numbers"
         if self.gear_offset_m is not None and len(self.gear_offset_m) != 3:
             return ["gear_offset_m"], "need 3 numbers"
+        if not self.tags or any(t.size_m <= 0 or not 0 <= t.id <= 3 for t in self.tags):
+            return ["tags"], "need at least one tag, each with an id in 0-3 and a positive size_m"
         return None

@@ -157,9 +157,10 @@ class Commander:
         self.align_speed_mps = align_speed_mps
         self.hold_ticks = round(align_hold_s / dt)
         self.filter = PadFilter(cfg.filter_alpha, cfg.tag_period_s)
-        self._reset()
+        self.reset()
 
-    def _reset(self) -> None:
+    def reset(self) -> None:
+        """Forget the filter, the alignment latch, the lateral integral and the tilt history."""
         self.filter.reset()
         self.engaged = False
         self.aligned_ticks = 0
@@ -185,7 +186,7 @@ class Commander:
 
     def failsafe(self, reason: str) -> Decision:
         """Hold or climb, and forget everything that assumed a continuous estimate."""
-        self._reset()
+        self.reset()
         climb = self.cfg.climb_speed_mps if self.cfg.failsafe == "climb" else 0.0
         return Decision(guard_setpoint(enu_to_ned([0.0, 0.0, climb]), fresh=False), "failsafe", reason)
 
@@ -440,8 +441,9 @@ def gear_offset(config: RootConfig) -> np.ndarray:
     return load_vehicle(config.vehicle, config.eval.physics_dt).gear_point
 
 
-def build_node(config: RootConfig, log: Callable[[str], None] = print) -> OffboardNode:
-    """The node of a composed config: its policy (checked against control_dt), link, gains and alignment rule."""
+def build_commander(config: RootConfig, log: Callable[[str], None] = print) -> Commander:
+    """The node's decision core for a composed config: its policy (checked against control_dt), gains and the
+    evaluation's lateral-alignment rule."""
     from wavelander.policy import load_policy
 
     cfg = config.deploy
@@ -453,21 +455,20 @@ def build_node(config: RootConfig, log: Callable[[str], None] = print) -> Offboa
         )
     e = config.eval
     commander = Commander(
-        cfg,
-        policy,
-        config.vehicle,
-        gear_offset(config),
-        config.control_dt,
-        e.align_radius_m,
-        e.align_speed_mps,
-        e.align_hold_s,
-    )
+        cfg, policy, config.vehicle, gear_offset(config), config.control_dt,
+        e.align_radius_m, e.align_speed_mps, e.align_hold_s,
+    )  # fmt: skip
     smooth, rates = commander.filter.lag_s
     log(
         f"tag filter lag at {cfg.tag_period_s * 1000:.0f} ms per measurement: {smooth * 1000:.0f} ms on h and tilt, "
         f"{rates * 1000:.0f} ms on their rates"
     )
-    return OffboardNode(Link(cfg.connect), commander, cfg, log)
+    return commander
+
+
+def build_node(config: RootConfig, log: Callable[[str], None] = print) -> OffboardNode:
+    """The node of a composed config, on the link config.deploy.connect."""
+    return OffboardNode(Link(config.deploy.connect), build_commander(config, log), config.deploy, log)
 
 
 def write_flight(result: FlightResult, ctx: Any) -> dict:

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wavelander.config.deploy import DeployConfig
+from wavelander.config.deploy import DeployConfig, PadTag
 from wavelander.deploy.estimator import Extrinsics, tag_in_body
 from wavelander.errors import WavelanderError
 
@@ -41,9 +41,9 @@ def extrinsics(cfg: DeployConfig) -> Extrinsics:
 
 
 class TagDetector:
-    """One tag36h11 id of known size seen by one calibrated camera."""
+    """The pad's tag36h11 tags (each of known size and place on the pad) seen by one calibrated camera."""
 
-    def __init__(self, tag_id: int, tag_size_m: float, intrinsics: Intrinsics, ext: Extrinsics) -> None:
+    def __init__(self, tags: list[PadTag], intrinsics: Intrinsics, ext: Extrinsics) -> None:
         try:
             from pupil_apriltags import Detector
         except ImportError:
@@ -52,26 +52,35 @@ class TagDetector:
                 fix="pip install 'wavelander[deploy]' (or pip install pupil-apriltags)",
             ) from None
         self.detector = Detector(families="tag36h11", nthreads=1, quad_decimate=1.0)
-        self.tag_id = tag_id
-        self.tag_size_m = tag_size_m
+        self.tags = {t.id: t for t in tags}
         self.intrinsics = intrinsics
         self.ext = ext
 
-    def camera_pose(self, gray: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
-        """(R_cam_tag, P_cam_tag) of the tag in a grey image [H, W] uint8, or None when it is not seen."""
+    def camera_pose(self, gray: np.ndarray) -> tuple[np.ndarray, np.ndarray, PadTag] | None:
+        """(R_cam_tag, P_cam_tag, tag) of the pad tag seen largest in a grey image [H, W] uint8, or None."""
         c = self.intrinsics
+        best, best_area = None, 0.0
+        # Poses for a unit tag: the estimate is scale-equivariant, so each tag's translation is scaled by its size.
         found = self.detector.detect(
-            np.ascontiguousarray(gray),
-            estimate_tag_pose=True,
-            camera_params=(c.fx, c.fy, c.cx, c.cy),
-            tag_size=self.tag_size_m,
+            np.ascontiguousarray(gray), estimate_tag_pose=True, camera_params=(c.fx, c.fy, c.cx, c.cy), tag_size=1.0
         )
-        hits = [d for d in found if d.tag_id == self.tag_id and d.hamming == 0]
-        if not hits:
+        for d in found:
+            if d.tag_id not in self.tags or d.hamming != 0:
+                continue
+            x, y = np.asarray(d.corners).T
+            area = 0.5 * abs(np.dot(x, np.roll(y, 1)) - np.dot(y, np.roll(x, 1)))
+            if area > best_area:
+                best, best_area = d, area
+        if best is None:
             return None
-        return np.asarray(hits[0].pose_R, dtype=float), np.asarray(hits[0].pose_t, dtype=float).ravel()
+        tag = self.tags[best.tag_id]
+        return np.asarray(best.pose_R, dtype=float), tag.size_m * np.asarray(best.pose_t, dtype=float).ravel(), tag
 
     def measure(self, gray: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
-        """(R_body_pad, P_body->tag) in the body frame (Eq. 1), or None when the tag is not seen."""
-        pose = self.camera_pose(gray)
-        return None if pose is None else tag_in_body(*pose, self.ext)
+        """(R_body_pad, P_body->pad) in the body frame (Eq. 1, then the tag's known place on the pad), or None."""
+        seen = self.camera_pose(gray)
+        if seen is None:
+            return None
+        r_cam_tag, p_cam_tag, tag = seen
+        r_body_pad, p_body_tag = tag_in_body(r_cam_tag, p_cam_tag, self.ext)
+        return r_body_pad, p_body_tag - r_body_pad @ np.array([tag.x_m, tag.y_m, 0.0])

@@ -7,7 +7,10 @@ MUJOCO_GL=egl (or osmesa) in the environment before MuJoCo is first imported; `m
 
 from __future__ import annotations
 
+import json
 import os
+from pathlib import Path
+from typing import Any
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
@@ -15,6 +18,7 @@ import mujoco
 import numpy as np
 
 from wavelander.config import RootConfig
+from wavelander.config.deploy import PadTag
 from wavelander.deploy.frames import mat_to_quat
 from wavelander.deploy.perception import Intrinsics
 from wavelander.deploy.tags import BORDER_CELLS, TOTAL_CELLS, tag_image
@@ -55,7 +59,7 @@ class RenderScene:
             contype=0,
             conaffinity=0,
         )
-        _add_tag_pad(spec, config, cfg.tag_id, cfg.tag_size_m)
+        _add_tag_pad(spec, config, cfg.tags)
         self.model = spec.compile()
         self.data = mujoco.MjData(self.model)
         self.renderer = make_renderer(self.model, width, height)
@@ -80,15 +84,8 @@ class RenderScene:
         return self.render("onboard").mean(axis=2).astype(np.uint8)
 
 
-def _add_tag_pad(spec: mujoco.MjSpec, config: RootConfig, tag_id: int, tag_size_m: float) -> None:
-    """A mocap pad (origin at the top-surface centre) with the tag as a thin textured box on top, image top +y."""
-    image = tag_image(tag_id, pixels_per_cell=16)
-    texture = spec.add_texture(
-        name="tag", type=mujoco.mjtTexture.mjTEXTURE_2D, width=image.shape[1], height=image.shape[0], nchannel=3
-    )
-    texture.data = np.repeat(image[:, :, None], 3, axis=2).tobytes()
-    material = spec.add_material(name="tag")
-    material.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = "tag"
+def _add_tag_pad(spec: mujoco.MjSpec, config: RootConfig, tags: list[PadTag]) -> None:
+    """A mocap pad (origin at the top-surface centre) with each tag as a thin textured box on top, image top +y."""
     half, thickness = config.eval.pad_half_size_m, config.eval.pad_thickness_m
     pad = spec.worldbody.add_body(name="pad", mocap=True)
     pad.add_geom(
@@ -99,15 +96,27 @@ def _add_tag_pad(spec: mujoco.MjSpec, config: RootConfig, tag_id: int, tag_size_
         contype=0,
         conaffinity=0,
     )
-    tag_half = tag_size_m * TOTAL_CELLS / BORDER_CELLS / 2
-    pad.add_geom(
-        type=mujoco.mjtGeom.mjGEOM_BOX,
-        size=[tag_half, tag_half, 1e-4],
-        pos=[0, 0, 1e-4],
-        material="tag",
-        contype=0,
-        conaffinity=0,
-    )
+    for tag in tags:
+        image = tag_image(tag.id, pixels_per_cell=16)
+        texture = spec.add_texture(
+            name=f"tag{tag.id}",
+            type=mujoco.mjtTexture.mjTEXTURE_2D,
+            width=image.shape[1],
+            height=image.shape[0],
+            nchannel=3,
+        )
+        texture.data = np.repeat(image[:, :, None], 3, axis=2).tobytes()
+        material = spec.add_material(name=f"tag{tag.id}")
+        material.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = f"tag{tag.id}"
+        tag_half = tag.size_m * TOTAL_CELLS / BORDER_CELLS / 2
+        pad.add_geom(
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[tag_half, tag_half, 1e-4],
+            pos=[tag.x_m, tag.y_m, 1e-4],
+            material=f"tag{tag.id}",
+            contype=0,
+            conaffinity=0,
+        )
 
 
 def make_renderer(model: mujoco.MjModel, width: int, height: int) -> mujoco.Renderer:
@@ -128,3 +137,118 @@ def gl_available() -> bool:
     except WavelanderError:
         return False
     return True
+
+
+class VideoWriter:
+    """MP4 (H.264) through imageio-ffmpeg, fed RGB frames [H, W, 3] uint8."""
+
+    def __init__(self, path: Path, width: int, height: int, fps: int) -> None:
+        try:
+            import imageio_ffmpeg
+        except ImportError:
+            raise WavelanderError(
+                "imageio-ffmpeg is not installed",
+                fix="pip install 'wavelander[deploy]' (or pip install imageio-ffmpeg)",
+            ) from None
+        self.writer = imageio_ffmpeg.write_frames(str(path), (width, height), fps=fps, macro_block_size=1)
+        self.writer.send(None)
+        self.frames = 0
+
+    def add(self, frame: np.ndarray) -> None:
+        self.writer.send(np.ascontiguousarray(frame))
+        self.frames += 1
+
+    def close(self) -> None:
+        self.writer.close()
+
+
+def render(
+    config: RootConfig,
+    ctx: Any,
+    episodes: int = 1,
+    perception: str = "state",
+    fps: int = 25,
+    width: int = 320,
+    height: int = 240,
+) -> None:
+    """Stage `render`: fly the first K episodes (wave seeds 0..K-1) with the exported policy in-process and write
+    render.mp4 (chase camera | onboard camera) plus render.json, both logged to MLflow.
+
+    perception='state' feeds the node the simulator's tag pose; 'apriltag' feeds it the detector's estimate from
+    the rendered onboard frames, closing the loop through images.
+    """
+    from wavelander.deploy.loop import PERCEPTIONS, fly_in_process, true_tag
+    from wavelander.deploy.mavlink_node import build_commander
+    from wavelander.deploy.perception import TagDetector, extrinsics
+    from wavelander.deploy.plant import CascadePlant
+
+    if perception not in PERCEPTIONS:
+        raise WavelanderError(f"unknown perception '{perception}'", fix=f"use one of {', '.join(PERCEPTIONS)}")
+    cfg, sim = config.deploy, config.deploy.sim
+    scene = RenderScene(config, width, height)
+    commander = build_commander(config, ctx.console.print)
+    detector = TagDetector(cfg.tags, scene.intrinsics, extrinsics(cfg))
+    video_path = ctx.run_dir / "render.mp4"
+    video = VideoWriter(video_path, 2 * width, height, fps)
+
+    def show(plant: CascadePlant) -> None:
+        position, _, rotation, _ = plant.vehicle()
+        scene.show(position, rotation, *plant.pad())
+
+    def measure(plant: CascadePlant):
+        if perception == "state":
+            return true_tag(plant)
+        show(plant)
+        return detector.measure(scene.onboard_gray())
+
+    rows = []
+    try:
+        for episode in range(episodes):
+            plant = CascadePlant(config, sim.init_height_m, tuple(sim.init_offset_m), episode, sim.duration_s)
+            per_frame = max(1, round(1.0 / fps / plant.dt))
+
+            def frame(plant: CascadePlant, step: int, per_frame: int = per_frame) -> None:
+                if step % per_frame == 0:
+                    show(plant)
+                    video.add(np.hstack([scene.render("chase"), scene.render("onboard")]))
+
+            commander.reset()
+            result = fly_in_process(plant, commander, cfg.tag_period_s, sim.duration_s, measure, frame)
+            errors = np.asarray(result.tag_errors)
+            rows.append(
+                {
+                    "episode": episode,
+                    "touchdown": result.touchdown,
+                    "policy_ticks": result.policy_ticks,
+                    "failsafe_ticks": result.failsafe_ticks,
+                    "tag_misses": result.tag_misses,
+                    "h_error_mean": float(errors.mean()) if errors.size else None,
+                    "h_error_max": float(errors.max()) if errors.size else None,
+                }
+            )
+            td = result.touchdown
+            ctx.console.print(
+                f"episode {episode}: "
+                + (
+                    "no touchdown"
+                    if td is None
+                    else f"theta_td {td['theta_td']:.3f} rad, impact {td['impact_speed']:.2f} m/s"
+                )
+                + f", {result.tag_misses} tag misses"
+            )
+    finally:
+        video.close()
+    summary = {"perception": perception, "frames": video.frames, "fps": fps, "episodes": rows}
+    (ctx.run_dir / "render.json").write_text(json.dumps(summary, indent=2))
+    landed = [r["touchdown"] for r in rows if r["touchdown"] is not None]
+    ctx.log_metrics(
+        {
+            "episodes": float(episodes),
+            "landed": float(len(landed)),
+            "success": float(sum(td["success"] for td in landed)),
+            "frames": float(video.frames),
+        }
+    )
+    ctx.log_artifact(video_path)
+    ctx.log_artifact(ctx.run_dir / "render.json")
+    ctx.console.print(f"video: {video_path} ({video.frames} frames)")

@@ -24,6 +24,7 @@ import numpy as np
 from wavelander.config import RootConfig
 from wavelander.config.deploy import MavlinkSimConfig
 from wavelander.deploy.frames import FLU_FRD, enu_to_ned, flu_to_frd, mat_to_quat, ned_to_enu, quat_enu_to_attitude
+from wavelander.deploy.loop import true_tag
 from wavelander.deploy.mavlink_node import (
     ARDUCOPTER_GUIDED,
     MAV_AUTOPILOT_ARDUPILOTMEGA,
@@ -170,7 +171,7 @@ class MavlinkEndpoint:
         dropout = cfg.tag_dropout_after_s
         if now >= self._due["tag"] and (dropout is None or now < dropout):
             self._due["tag"] = now + 1.0 / cfg.tag_rate_hz
-            self._later(now, "out", self._landing_target(position, rotation))
+            self._later(now, "out", self._landing_target())
         landed = self.plant.touchdown is not None
         if now >= self._due["sys"] or (landed and self.report.touchdown is None):
             self._due["sys"] = now + 1.0
@@ -178,11 +179,11 @@ class MavlinkEndpoint:
             self._later(now, "out", mav.extended_sys_state_encode(0, state))
             self.report.touchdown = self.plant.touchdown
 
-    def _landing_target(self, position: np.ndarray, rotation: np.ndarray) -> Any:
+    def _landing_target(self) -> Any:
         """The pad seen from the body (FRD), as a camera process running the tag estimator would report it."""
-        pad_position, pad_rotation = self.plant.pad()
-        p_body = rotation.T @ (pad_position - position) + self.rng.normal(0.0, self.cfg.tag_noise_m, 3)
-        r_body_pad = rotation.T @ pad_rotation @ _small_rotation(self.rng.normal(0.0, self.cfg.tag_noise_rad, 3))
+        r_body_pad, p_body = true_tag(self.plant)
+        p_body = p_body + self.rng.normal(0.0, self.cfg.tag_noise_m, 3)
+        r_body_pad = r_body_pad @ _small_rotation(self.rng.normal(0.0, self.cfg.tag_noise_rad, 3))
         x, y, z = (float(c) for c in FLU_FRD @ p_body)
         q = [float(c) for c in mat_to_quat(FLU_FRD @ r_body_pad)]
         t_usec = int(self.plant.time * 1e6)
