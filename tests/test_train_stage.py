@@ -54,8 +54,14 @@ def test_two_iterations_through_the_cli_log_to_mlflow_and_export(tmp_path: Path,
     client, run = mlflow_run(tmp_path, run_dir)
     assert run.info.status == "FINISHED"
     metrics = run.data.metrics
-    assert not any(name.startswith("/") for name in metrics)
-    for name in ("Loss/value", "Train/mean_reward", "Validation/success", "Episode_Reward/touchdown"):
+    assert not any(name.startswith("/") or name.endswith("reward/time") for name in metrics)
+    for name in (
+        "Loss/value",
+        "Train/mean_reward",
+        "Validation/success",
+        "Episode_Reward/touchdown",
+        "Episode_Reward/time",
+    ):
         assert name in metrics, sorted(metrics)
     assert len(client.get_metric_history(run.info.run_id, "Loss/value")) == 2
     artifacts = {a.path for a in client.list_artifacts(run.info.run_id)}

@@ -18,6 +18,8 @@ from rsl_rl.utils.log_writer import LogWriter
 from wavelander.run_context import RunContext
 
 _BOUND: list[RunContext] = []
+WALL_TIME_INDEXED = frozenset({"Train/mean_reward/time", "Train/mean_episode_length/time"})
+"""Tags rsl-rl logs with elapsed seconds as the step; MLflow's step is the iteration, so they are not sent."""
 
 
 @contextmanager
@@ -47,8 +49,8 @@ class MlflowLogWriter(LogWriter):
         self.step: int | None = None
 
     def add_scalar(self, tag: str, scalar_value: float, global_step: int) -> None:
-        """Buffer a scalar; rsl-rl's wall-time-indexed duplicates (".../time") are dropped."""
-        if tag.endswith("/time"):
+        """Buffer a scalar; rsl-rl's wall-time-indexed duplicates of the train curves are dropped."""
+        if tag in WALL_TIME_INDEXED:
             return
         if self.step is not None and global_step != self.step:
             self.flush()
