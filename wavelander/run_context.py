@@ -67,7 +67,7 @@ PLACEMENT_KEYS = ("output_dir", "tracking.", "run_name")
 def run_label(stage: str, overrides: list[str] | tuple[str, ...]) -> str:
     """A run name that says what makes the run unique: the stage and its overrides."""
     kept = [o for o in overrides if not o.startswith(PLACEMENT_KEYS)]
-    parts = [re.sub(r"[^A-Za-z0-9.=_-]+", "", o.replace("/", "_"))[:40] for o in kept]
+    parts = [re.sub(r"[^A-Za-z0-9.=+_-]+", "", o.replace("/", "_"))[:40] for o in kept]
     return "_".join([stage, *[p for p in parts if p]])[:100]
 
 

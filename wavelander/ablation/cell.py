@@ -42,7 +42,7 @@ def _eval_overrides(plan: dict[str, Any], policy: Path) -> list[str]:
         f"eval.vehicles=[{','.join(plan['vehicles'])}]",
         f"eval.waves=[{','.join(plan['waves'])}]",
         "eval.strategies=[wavelander]",
-        f"eval.policy={policy}",
+        f"eval.policy='{policy}'",
     ]
 
 
@@ -53,7 +53,7 @@ def run_cell(sweep_dir: Path, index: int, parent_run_id: str | None, threads: in
     cell_dir = sweep_dir / "cells" / cell["slug"]
     cell_dir.mkdir(parents=True, exist_ok=True)
     (cell_dir / RESULT).unlink(missing_ok=True)
-    where = [f"output_dir={cell_dir}", f"tracking.uri={plan['tracking_uri']}"]
+    where = [f"output_dir='{cell_dir}'", f"tracking.uri='{plan['tracking_uri']}'"]
     if threads:
         import torch
 
