@@ -85,19 +85,89 @@ def rendered_errors() -> list[dict]:
     return out
 
 
-def test_estimator_error_bounds_on_rendered_frames():
-    pytest.importorskip("pupil_apriltags")
+def run_child(*args: str) -> object:
+    """Run this file with MUJOCO_GL set and return the JSON it prints last; skip where no GL context exists."""
     env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl"), "OMP_NUM_THREADS": "1"}
-    child = subprocess.run([sys.executable, __file__], env=env, capture_output=True, text=True, timeout=120)
+    child = subprocess.run([sys.executable, __file__, *args], env=env, capture_output=True, text=True, timeout=120)
     if child.returncode == 77:
         pytest.skip(f"no offscreen GL here: {child.stdout.strip()}")
     assert child.returncode == 0, child.stderr[-2000:]
-    results = json.loads(child.stdout.strip().splitlines()[-1])
+    return json.loads(child.stdout.strip().splitlines()[-1])
+
+
+def test_estimator_error_bounds_on_rendered_frames():
+    pytest.importorskip("pupil_apriltags")
+    results = run_child("errors")
     assert all(r["seen"] for r in results), results
     for r in results:  # bounds at 320 x 240, 80 deg vertical field of view, a 0.2 m tag
         assert r["h_error"] < 0.02, r
         assert r["lateral_error"] < 0.01, r
         assert r["tilt_error"] < 0.04, r
+
+
+def save_descending_policy(folder) -> None:
+    """An exported-format TorchScript GRU policy that descends and slows near the pad: v = -(0.5 h + 0.15)."""
+    import torch
+
+    class SlowingDescent(torch.nn.Module):
+        def __init__(self) -> None:
+            super().__init__()
+            self.gru = torch.nn.GRU(4, 8, 1)
+
+        def forward(self, obs: torch.Tensor, hidden: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+            out, hidden = self.gru(obs.unsqueeze(0), hidden)
+            return -(0.5 * obs[:, :1] + 0.15) + 0.0 * out[0, :, :1], hidden
+
+    folder.mkdir(parents=True)
+    torch.jit.script(SlowingDescent()).save(str(folder / "policy.pt"))
+    meta = {
+        "observation": ["h", "hdot", "tilt", "tilt_rate"],
+        "action_clip": 0.45,
+        "control_dt": 0.02,
+        "rnn_hidden_dim": 8,
+        "rnn_num_layers": 1,
+        "obs_size": 4,
+    }
+    (folder / "policy.json").write_text(json.dumps(meta))
+
+
+def rendered_flight(folder: str) -> dict:
+    """The render stage with perception=apriltag on calm waves (child process only): its render.json."""
+    from pathlib import Path
+    from types import SimpleNamespace
+
+    from rich.console import Console
+
+    from wavelander.config import compose
+    from wavelander.config.deploy import DeployConfig
+    from wavelander.deploy.render import render
+
+    config = compose(["wave.tilt_bound_deg=2", "wave.heave_bound_m=0.02"])
+    config.deploy = DeployConfig(policy=str(Path(folder) / "exported"))
+    config.deploy.sim.duration_s = 15.0
+    ctx = SimpleNamespace(
+        run_dir=Path(folder),
+        console=Console(stderr=True),
+        log_metrics=lambda *a, **k: None,
+        log_artifact=lambda *a, **k: None,
+    )
+    render(config, ctx, episodes=1, perception="apriltag")
+    return json.loads((Path(folder) / "render.json").read_text())
+
+
+def test_render_stage_lands_through_rendered_frames_and_writes_an_mp4(tmp_path):
+    pytest.importorskip("pupil_apriltags")
+    imageio_ffmpeg = pytest.importorskip("imageio_ffmpeg")
+    save_descending_policy(tmp_path / "exported")
+    summary = run_child("render", str(tmp_path))
+    episode = summary["episodes"][0]
+    assert episode["touchdown"] is not None and episode["touchdown"]["success"], episode
+    assert episode["failsafe_ticks"] == 0  # the two-tag pad stays in view down to touchdown
+    assert episode["h_error_mean"] < 0.03
+    reader = imageio_ffmpeg.read_frames(str(tmp_path / "render.mp4"))
+    meta = next(reader)
+    assert tuple(meta["size"]) == (640, 240)  # chase | onboard, side by side
+    assert sum(1 for _ in reader) == summary["frames"] > 50
 
 
 if __name__ == "__main__":
@@ -106,4 +176,4 @@ if __name__ == "__main__":
     if not gl_available():
         print(f"MUJOCO_GL={os.environ.get('MUJOCO_GL')}: no context")
         sys.exit(77)
-    print(json.dumps(rendered_errors()))
+    print(json.dumps(rendered_errors() if sys.argv[1] == "errors" else rendered_flight(sys.argv[2])))

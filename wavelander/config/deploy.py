@@ -27,6 +27,9 @@ class MavlinkSimConfig:
     """Probability of dropping each message, in both directions."""
     setpoint_timeout_s: float = bounded(0.5, gt=0.0)
     """With no valid setpoint for this long the vehicle holds (zero velocity), as PX4's offboard loss does."""
+    perception: str = "state"
+    """Where LANDING_TARGET comes from: 'state' (the simulator's pose plus tag_noise_*) or 'apriltag' (the tag
+    detector on rendered onboard frames; needs offscreen GL and pupil-apriltags)."""
     tag_noise_m: float = bounded(0.0, ge=0.0)
     """Standard deviation of the published tag position, per axis, in metres."""
     tag_noise_rad: float = bounded(0.0, ge=0.0)
@@ -54,6 +57,8 @@ class MavlinkSimConfig:
         """The autopilot flavour must be one the endpoint imitates."""
         if self.autopilot not in ("ardupilot", "px4"):
             return ["autopilot"], f"'{self.autopilot}' is not one of ardupilot, px4"
+        if self.perception not in ("state", "apriltag"):
+            return ["perception"], f"'{self.perception}' is not one of state, apriltag"
         if len(self.init_offset_m) != 2:
             return ["init_offset_m"], "need 2 numbers (east, north)"
         return None

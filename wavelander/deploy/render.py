@@ -79,6 +79,10 @@ class RenderScene:
         self.renderer.update_scene(self.data, camera=camera)
         return self.renderer.render()
 
+    def close(self) -> None:
+        """Free the GL context (in the thread that made it)."""
+        self.renderer.close()
+
     def onboard_gray(self) -> np.ndarray:
         """The onboard camera's grey image [H, W] uint8, as the tag detector takes it."""
         return self.render("onboard").mean(axis=2).astype(np.uint8)
@@ -179,15 +183,14 @@ def render(
     """
     from wavelander.deploy.loop import PERCEPTIONS, fly_in_process, true_tag
     from wavelander.deploy.mavlink_node import build_commander
-    from wavelander.deploy.perception import TagDetector, extrinsics
     from wavelander.deploy.plant import CascadePlant
+    from wavelander.deploy.sim_endpoint import RenderedTag
 
     if perception not in PERCEPTIONS:
         raise WavelanderError(f"unknown perception '{perception}'", fix=f"use one of {', '.join(PERCEPTIONS)}")
     cfg, sim = config.deploy, config.deploy.sim
     scene = RenderScene(config, width, height)
     commander = build_commander(config, ctx.console.print)
-    detector = TagDetector(cfg.tags, scene.intrinsics, extrinsics(cfg))
     video_path = ctx.run_dir / "render.mp4"
     video = VideoWriter(video_path, 2 * width, height, fps)
 
@@ -195,11 +198,7 @@ def render(
         position, _, rotation, _ = plant.vehicle()
         scene.show(position, rotation, *plant.pad())
 
-    def measure(plant: CascadePlant):
-        if perception == "state":
-            return true_tag(plant)
-        show(plant)
-        return detector.measure(scene.onboard_gray())
+    measure = true_tag if perception == "state" else RenderedTag(config)
 
     rows = []
     try:
@@ -238,6 +237,9 @@ def render(
             )
     finally:
         video.close()
+        scene.close()
+        if isinstance(measure, RenderedTag):
+            measure.close()
     summary = {"perception": perception, "frames": video.frames, "fps": fps, "episodes": rows}
     (ctx.run_dir / "render.json").write_text(json.dumps(summary, indent=2))
     landed = [r["touchdown"] for r in rows if r["touchdown"] is not None]

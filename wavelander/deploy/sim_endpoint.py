@@ -16,7 +16,9 @@ import itertools
 import json
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -71,8 +73,19 @@ class EndpointReport:
 class MavlinkEndpoint:
     """The autopilot side of the link in front of a Plant, served in real time."""
 
-    def __init__(self, plant: Plant, cfg: MavlinkSimConfig, gear_point: np.ndarray, seed: int = 0) -> None:
+    def __init__(
+        self,
+        plant: Plant,
+        cfg: MavlinkSimConfig,
+        gear_point: np.ndarray,
+        seed: int = 0,
+        perception: Callable[[], Callable[[Plant], Any]] | None = None,
+    ) -> None:
+        """perception() is called in the serving thread (GL contexts belong to one thread) and gives the tag
+        measurement function; None publishes the simulator's own tag pose (plus the configured noise)."""
         self.plant = plant
+        self.perception = perception
+        self.measure: Callable[[Plant], Any] = true_tag
         self.cfg = cfg
         self.gear_point = np.asarray(gear_point, dtype=float)
         self.rng = np.random.default_rng(seed)
@@ -171,7 +184,9 @@ class MavlinkEndpoint:
         dropout = cfg.tag_dropout_after_s
         if now >= self._due["tag"] and (dropout is None or now < dropout):
             self._due["tag"] = now + 1.0 / cfg.tag_rate_hz
-            self._later(now, "out", self._landing_target())
+            message = self._landing_target()
+            if message is not None:
+                self._later(now, "out", message)
         landed = self.plant.touchdown is not None
         if now >= self._due["sys"] or (landed and self.report.touchdown is None):
             self._due["sys"] = now + 1.0
@@ -180,8 +195,12 @@ class MavlinkEndpoint:
             self.report.touchdown = self.plant.touchdown
 
     def _landing_target(self) -> Any:
-        """The pad seen from the body (FRD), as a camera process running the tag estimator would report it."""
-        r_body_pad, p_body = true_tag(self.plant)
+        """The pad seen from the body (FRD), as a camera process running the tag estimator would report it
+        (None when the tag is not seen)."""
+        seen = self.measure(self.plant)
+        if seen is None:
+            return None
+        r_body_pad, p_body = seen
         p_body = p_body + self.rng.normal(0.0, self.cfg.tag_noise_m, 3)
         r_body_pad = r_body_pad @ _small_rotation(self.rng.normal(0.0, self.cfg.tag_noise_rad, 3))
         x, y, z = (float(c) for c in FLU_FRD @ p_body)
@@ -193,6 +212,8 @@ class MavlinkEndpoint:
 
     def serve(self, stop: threading.Event | None = None, linger_s: float = 1.0) -> EndpointReport:
         """Run in real time until duration_s, `stop`, or linger_s after touchdown."""
+        if self.perception is not None:
+            self.measure = self.perception()
         start = time.monotonic()
         landed_at = None
         while True:
@@ -218,6 +239,8 @@ class MavlinkEndpoint:
             self._publish(now)
             time.sleep(0.0005)
         self.report.touchdown = self.plant.touchdown
+        if isinstance(self.measure, RenderedTag):
+            self.measure.close()
         self.conn.close()
         return self.report
 
@@ -232,11 +255,33 @@ def _small_rotation(axis_angle: np.ndarray) -> np.ndarray:
     return np.eye(3) + np.sin(angle) * skew + (1 - np.cos(angle)) * skew @ skew
 
 
+class RenderedTag:
+    """Tag measurements from the detector on the rendered onboard frame. Its GL context belongs to the thread
+    that built it: build, call and close it in the rendering thread."""
+
+    def __init__(self, config: RootConfig) -> None:
+        from wavelander.deploy.perception import TagDetector, extrinsics
+        from wavelander.deploy.render import RenderScene
+
+        self.scene = RenderScene(config)
+        self.detector = TagDetector(config.deploy.tags, self.scene.intrinsics, extrinsics(config.deploy))
+
+    def __call__(self, plant: Plant) -> Any:
+        position, _, rotation, _ = plant.vehicle()
+        self.scene.show(position, rotation, *plant.pad())
+        return self.detector.measure(self.scene.onboard_gray())
+
+    def close(self) -> None:
+        self.scene.close()
+
+
 def build_endpoint(config: RootConfig) -> MavlinkEndpoint:
-    """The endpoint of a composed config: the composed vehicle and wave, the episode of deploy.sim.wave_seed."""
+    """The endpoint of a composed config: the composed vehicle and wave, the episode of deploy.sim.wave_seed, and
+    the tag from the simulator's state or (deploy.sim.perception=apriltag) from rendered onboard frames."""
     sim = config.deploy.sim
     plant = CascadePlant(config, sim.init_height_m, tuple(sim.init_offset_m), sim.wave_seed, sim.duration_s)
-    return MavlinkEndpoint(plant, sim, plant.model.gear_point, seed=config.seed)
+    perception = partial(RenderedTag, config) if sim.perception == "apriltag" else None
+    return MavlinkEndpoint(plant, sim, plant.model.gear_point, seed=config.seed, perception=perception)
 
 
 def write_report(report: EndpointReport, ctx: Any) -> dict:
