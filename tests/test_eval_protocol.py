@@ -116,7 +116,12 @@ def test_results_do_not_depend_on_batch_size_compaction_or_threads(tmp_path: Pat
     policy = write_policy(tmp_path / "train", bias=-0.4)
     base = ["eval.seeds=3", "eval.vehicles=[cf2]", "eval.waves=[60deg]", f"eval.policy={policy}", "eval.time_limit_s=8"]
     results = []
-    for extra in (["eval.batch_size=0"], ["eval.batch_size=4", "eval.compact_fraction=0"], ["eval.threads=2"]):
+    runs = (
+        ["eval.batch_size=0", "eval.threads=1"],
+        ["eval.batch_size=2", "eval.compact_fraction=0", "eval.threads=2"],
+        ["eval.batch_size=4", "eval.threads=2"],
+    )
+    for extra in runs:
         overrides = [*base, *extra]
         config = compose(overrides)
         vehicles, waves = cell_configs(config, overrides)

@@ -77,12 +77,12 @@ def test_an_interrupted_grid_keeps_its_finished_episodes(
 ) -> None:
     real = stage.simulate
 
-    def interrupted(specs, config, vehicle, vehicle_cfg, tracks, starts, shared, on_finish, traces=None):
+    def interrupted(specs, config, vehicle, vehicle_cfg, tracks, starts, shared, on_finish, *rest):
         def finish_then_stop(rows: list[dict]) -> None:
             on_finish(rows)
             raise KeyboardInterrupt
 
-        real(specs, config, vehicle, vehicle_cfg, tracks, starts, shared, finish_then_stop, traces)
+        real(specs, config, vehicle, vehicle_cfg, tracks, starts, shared, finish_then_stop, *rest)
 
     monkeypatch.setattr(stage, "simulate", interrupted)
     overrides = [*isolated, "eval.strategies=[constant]", "eval.seeds=3"]

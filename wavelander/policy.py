@@ -51,6 +51,10 @@ class ExportedPolicy:
         self.hidden_shape = (int(meta["rnn_num_layers"]), int(meta["rnn_hidden_dim"]))
         self.hidden = torch.zeros(self.hidden_shape[0], 0, self.hidden_shape[1])
 
+    def fresh(self) -> ExportedPolicy:
+        """Another handle on the same module with its own hidden states (one per concurrently run batch)."""
+        return ExportedPolicy(self.module, self.meta, self.path)
+
     def reset(self, n: int) -> None:
         """Zero hidden states for n episode rows (episode start)."""
         self.hidden = torch.zeros(self.hidden_shape[0], n, self.hidden_shape[1])

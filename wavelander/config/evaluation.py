@@ -78,9 +78,9 @@ class EvalConfig:
     on it."""
     compact_fraction: float = bounded(0.5, ge=0.0, lt=1.0)
     """Rebuild a batch without its finished episodes once fewer than this fraction are still flying (0 = never)."""
-    threads: int = bounded(1, ge=0)
-    """torch intra-op threads for policy inference (0 = torch's default); results do not depend on it. MuJoCo
-    steps each batch with one mj_step on one thread (all episodes of a batch live in one model)."""
+    threads: int = bounded(0, ge=0)
+    """Worker threads running batches concurrently (0 = one per CPU core); each vehicle is at least one batch.
+    mj_step and NumPy release the GIL while they compute; results do not depend on the count."""
     traces: int = bounded(0, ge=0)
     """Write per-step traces of the first K seeds and the policy-behaviour figure."""
     constant: ConstantStrategyConfig = field(default_factory=ConstantStrategyConfig)

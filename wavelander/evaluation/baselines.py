@@ -155,23 +155,17 @@ class Predictive(Strategy):
 
 @dataclass(frozen=True)
 class TouchdownPlan:
-    """The planner's choice: touchdown index k (time k dt from now; -1 if none is reachable) and v_ref_z now."""
+    """The planner's choice: touch down k steps from now (k = -1: nothing reachable) by holding the current
+    height, then diving at the dive speed so as to meet the pad at k dt."""
 
     index: int
-    command: float
+    """k, the touchdown step (time k dt from now), or -1."""
+    target_height: float
+    """World height of the pad at the touchdown instant (m)."""
+    dive_start: float
+    """Seconds from now at which the dive begins."""
     score: float
-
-
-def response(w: float, v: np.ndarray, t: np.ndarray, tau: float) -> np.ndarray:
-    """Height change [.., len(t)] of a first-order vertical response (velocity w now, constant command v) at t."""
-    lag = tau * (1.0 - np.exp(-t / tau)) if tau > 0 else np.zeros_like(t)
-    return v[..., None] * (t - lag) + w * lag
-
-
-def command_to_reach(rise: np.ndarray, w: float, t: np.ndarray, tau: float) -> np.ndarray:
-    """Constant command that moves the vehicle by `rise` metres in t seconds (first-order response, velocity w)."""
-    lag = tau * (1.0 - np.exp(-t / tau)) if tau > 0 else np.zeros_like(t)
-    return (rise - w * lag) / np.maximum(t - lag, 1e-9)
+    """Worst pad tilt (rad) within the slack around the touchdown instant."""
 
 
 def plan_touchdown(
@@ -179,34 +173,45 @@ def plan_touchdown(
     heave: np.ndarray,
     dt: float,
     h: float,
-    w: float,
-    tau: float,
-    limit: float,
+    dive_speed: float,
+    lead: float = 0.0,
     slack_steps: int = 0,
     tie_tol: float = 0.0,
 ) -> TouchdownPlan:
-    """The reachable touchdown instant with the lowest pad tilt, and the constant command that reaches it.
+    """The reachable touchdown instant with the lowest pad tilt.
 
     tilt, heave [K + 1]: the pad's future tilt (rad) and heave (m) at t = 0, dt, ..., K dt; h: gear height above
-    the pad now; w: the vehicle's vertical velocity (world) now; tau: first-order response time constant.
-    Instant k is reachable when the constant command hitting the pad at k dt lies within +-limit and keeps the
-    vehicle above the pad at every earlier instant. Score: worst tilt within +-slack_steps of k; among scores within
-    tie_tol of the best, the earliest wins.
+    the pad now. Candidate k's path holds the current height z0 = heave[0] + h, then dives at dive_speed to meet
+    the pad (height heave[k]) at k dt. It is reachable when the dive starts no sooner than `lead` seconds from now
+    (the vehicle's response time) and the path stays above the pad at every earlier instant. A dive at a firm
+    speed rather than a slow glide keeps the contact instant insensitive to small height errors. Score: worst tilt
+    within +-slack_steps of k; among scores within tie_tol of the best, the earliest wins.
     """
     k_max = len(tilt) - 1
     t = dt * np.arange(1, k_max + 1)
     z0 = heave[0] + h
-    v = command_to_reach(heave[1:] - z0, w, t, tau)
-    path = z0 + response(w, v, t, tau)
-    clear = np.tril(path - heave[None, 1:] > 0.0, k=-1) | np.triu(np.ones((k_max, k_max), dtype=bool))
-    reachable = (np.abs(v) <= limit) & clear.all(axis=1)
+    drop = z0 - heave[1:]
+    start = t - drop / dive_speed
+    path = np.minimum(z0, heave[1:, None] + dive_speed * (t[:, None] - t[None, :]))
+    below = np.tril(path - heave[None, 1:] <= 0.0, k=-1)
+    reachable = (drop >= 0.0) & (start >= lead) & ~below.any(axis=1)
+    if not reachable.any():
+        return TouchdownPlan(index=-1, target_height=float("nan"), dive_start=float("inf"), score=float("inf"))
     padded = np.pad(tilt, slack_steps, mode="edge")
     worst = np.lib.stride_tricks.sliding_window_view(padded, 2 * slack_steps + 1).max(axis=1)[1:]
-    if not reachable.any():
-        return TouchdownPlan(index=-1, command=0.0, score=float("inf"))
     score = np.where(reachable, worst, np.inf)
     best = int(np.flatnonzero(score <= score.min() + tie_tol)[0])
-    return TouchdownPlan(index=best + 1, command=float(v[best]), score=float(score[best]))
+    return TouchdownPlan(
+        index=best + 1, target_height=float(heave[best + 1]), dive_start=float(start[best]), score=float(score[best])
+    )
+
+
+def dive_reference(
+    t: float, target_time: float, target_height: float, hold: float, speed: float
+) -> tuple[float, float]:
+    """Reference height and vertical speed at time t of the hold-then-dive path to (target_time, target_height)."""
+    diving = target_height + speed * (target_time - t)
+    return (diving, -speed) if diving < hold else (hold, 0.0)
 
 
 @dataclass
@@ -224,8 +229,10 @@ class PadFuture:
 
 @register
 class Oracle(Strategy):
-    """Upper bound with knowledge of the pad's future: re-plans the lowest-tilt reachable touchdown instant every
-    replan_s and tracks it in between with the planner's command law."""
+    """Upper bound with knowledge of the pad's future: every replan_s it picks the lowest-tilt reachable touchdown
+    instant (plan_touchdown) and tracks that hold-then-dive path with feed-forward plus height feedback, the
+    feed-forward taken response_tau_s ahead to cancel the vertical loop's lag. Once the dive has begun the plan is
+    kept (committed)."""
 
     name = "oracle"
 
@@ -237,46 +244,56 @@ class Oracle(Strategy):
         self.cfg = config.eval.oracle
         self.dt = config.control_dt
         self.stride = max(1, round(self.dt / shared.dt))
-        self.target = np.full(n, np.inf)
+        self.plan = np.full((n, 4), np.nan)
+        """Per row: target time, target height, hold height (world), dive start time; NaN without a plan."""
         self.next_plan = np.zeros(n)
 
     def engage(self, rows: np.ndarray) -> None:
-        self.target[rows] = np.inf
+        self.plan[rows] = np.nan
         self.next_plan[rows] = -np.inf
 
     def keep(self, mask: np.ndarray) -> None:
         super().keep(mask)
         self.future.pose = self.future.pose[mask]
-        self.target = self.target[mask]
+        self.plan = self.plan[mask]
         self.next_plan = self.next_plan[mask]
 
-    def _series(self, row: int, now: float, steps: int) -> tuple[np.ndarray, np.ndarray, float]:
-        """Future tilt and heave [steps + 1] at the control rate from now, and the heave rate now."""
+    def _series(self, row: int, now: float, steps: int) -> tuple[np.ndarray, np.ndarray]:
+        """Future tilt and heave [steps + 1] of a row's pad at the control rate from now."""
         pose = self.future.pose[row]
         k0 = round(now / self.future.dt)
         idx = np.minimum(k0 + self.stride * np.arange(steps + 1), pose.shape[0] - 1)
-        tilt = np.hypot(pose[idx, 1], pose[idx, 2])
-        rate = (pose[min(k0 + 1, pose.shape[0] - 1), 0] - pose[k0, 0]) / self.future.dt
-        return tilt, pose[idx, 0], rate
+        return np.hypot(pose[idx, 1], pose[idx, 2]), pose[idx, 0]
 
     def command(self, rows: np.ndarray, obs: np.ndarray) -> np.ndarray:
         c, now, limit = self.cfg, self.future.time, self.config.env.action_clip
         horizon = round(c.horizon_s / self.dt)
         out = np.zeros(len(rows))
         for j, row in enumerate(rows):
-            h, hdot = float(obs[j, 0]), float(obs[j, 1])
-            ahead = self.target[row] - now
-            if now >= self.next_plan[row] or not np.isfinite(ahead) or ahead < 0.5 * self.dt:
-                tilt, heave, rate = self._series(row, now, horizon)
+            tilt, heave = self._series(row, now, horizon)
+            z = heave[0] + float(obs[j, 0])
+            target_time, target_height, hold, dive_start = self.plan[row]
+            committed = now + c.response_tau_s >= dive_start and now <= target_time + c.slack_s + c.response_tau_s
+            if not committed and now >= self.next_plan[row]:
                 plan = plan_touchdown(
-                    tilt, heave, self.dt, h, hdot + rate, c.response_tau_s, limit, round(c.slack_s / self.dt), c.tie_tol
+                    tilt,
+                    heave,
+                    self.dt,
+                    float(obs[j, 0]),
+                    c.dive_speed,
+                    c.response_tau_s,
+                    round(c.slack_s / self.dt),
+                    c.tie_tol,
                 )
                 self.next_plan[row] = now + c.replan_s
-                self.target[row] = now + plan.index * self.dt if plan.index > 0 else np.inf
-                out[j] = plan.command
+                self.plan[row] = (now + plan.index * self.dt, plan.target_height, z, now + plan.dive_start)
+                if plan.index < 0:
+                    self.plan[row] = np.nan
+            target_time, target_height, hold, _ = self.plan[row]
+            if np.isnan(target_time):
                 continue
-            steps = round(ahead / self.dt)
-            _, heave, rate = self._series(row, now, steps)
-            v = command_to_reach(np.array([heave[-1] - heave[0] - h]), hdot + rate, np.array([ahead]), c.response_tau_s)
-            out[j] = v[0]
+            ahead, _ = dive_reference(now + c.response_tau_s, target_time, target_height, hold, c.dive_speed)
+            height, _ = dive_reference(now, target_time, target_height, hold, c.dive_speed)
+            _, speed = dive_reference(now + c.response_tau_s, target_time, target_height, hold, c.dive_speed)
+            out[j] = speed + c.track_gain * (height - z)
         return np.clip(out, -limit, limit)

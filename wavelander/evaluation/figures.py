@@ -52,7 +52,7 @@ def stacked_bins(cells: Sequence[Mapping[str, Any]], waves: Sequence[str], path:
                     color=BIN_COLOURS[b],
                     edgecolor="black",
                     linewidth=0.3,
-                    label=f"theta_td {name}" if (w, p) == (0, 0) else None,
+                    label=(name if name == "no landing" else f"theta_td {name}") if (w, p) == (0, 0) else None,
                 )
                 bottom += share
             ticks.append(x)

@@ -9,6 +9,7 @@ cascaded controller, one mj_step for the whole batch.
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -239,11 +240,13 @@ def simulate(
     shared: dict[str, object],
     on_finish: Callable[[list[dict]], None],
     traces: dict[int, Trace] | None = None,
+    stop: threading.Event | None = None,
     pad_velocity: np.ndarray | None = None,
 ) -> None:
     """Run the episodes `specs` of one vehicle to touchdown or time-out, reporting each finished episode's row.
 
-    traces maps indices into specs to Trace records to fill; pad_velocity [B, 2] drifts the pads laterally.
+    traces maps indices into specs to Trace records to fill; a set `stop` event ends the run early (another
+    worker failed or was interrupted); pad_velocity [B, 2] drifts the pads laterally.
     """
     e = config.eval
     wave_dt = next(iter(tracks.values())).dt
@@ -253,7 +256,7 @@ def simulate(
     batch = EpisodeBatch(specs, config, vehicle, vehicle_cfg, tracks, starts, shared, pad_velocity)
     traces = traces or {}
     step = 0
-    while not batch.done.all():
+    while not batch.done.all() and not (stop is not None and stop.is_set()):
         active = ~batch.done
         if e.compact_fraction > 0 and active.sum() < e.compact_fraction * len(active):
             batch.keep(active)

@@ -11,11 +11,15 @@ from __future__ import annotations
 import csv
 import json
 import math
+import os
+import threading
 import time
 from collections.abc import Mapping
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
+import torch
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
 from wavelander.config import RootConfig, compose
@@ -85,7 +89,7 @@ def run_grid(
     check_strategies(e.strategies)
     for wave in waves:
         check_rates(config, wave.dt)
-    shared: dict[str, object] = {}
+    policy = None
     if any(STRATEGIES[s].needs_policy for s in e.strategies):
         policy = load_policy(e.policy, config.output_dir)
         if abs(policy.control_dt - config.control_dt) > 1e-9:
@@ -93,22 +97,27 @@ def run_grid(
                 f"{policy.path} runs at control_dt={policy.control_dt}, this evaluation at {config.control_dt}",
                 fix=f"set control_dt={policy.control_dt}",
             )
-        shared = {s: policy for s in e.strategies if STRATEGIES[s].needs_policy}
-    if e.threads:
-        import torch
-
-        torch.set_num_threads(e.threads)
+    torch.set_num_threads(1)
     loaded = {v.name: load_vehicle(v, e.physics_dt) for v in vehicles}
     tracks = {w.name: wave_track(config.seed, w, e.seeds, e.time_limit_s) for w in waves}
     starts = initial_conditions(config, e.seeds)
+    units = []
+    for vehicle_cfg in vehicles:
+        specs = [
+            EpisodeSpec(vehicle_cfg.name, w.name, s, i) for w in waves for s in e.strategies for i in range(e.seeds)
+        ]
+        size = e.batch_size or len(specs)
+        units += [(vehicle_cfg, specs[k : k + size]) for k in range(0, len(specs), size)]
     rows: list[dict] = []
     traces: list[Trace] = []
+    lock = threading.Lock()
+    stop = threading.Event()
     path = out_dir / "episodes.csv"
     started = time.perf_counter()
     with (
         open(path, "w", newline="") as handle,
         Progress(
-            TextColumn("[bold]eval[/] {task.description}"),
+            TextColumn("[bold]eval[/] episodes"),
             BarColumn(),
             MofNCompleteColumn(),
             TimeElapsedColumn(),
@@ -119,29 +128,39 @@ def run_grid(
     ):
         writer = csv.DictWriter(handle, fieldnames=EPISODE_FIELDS)
         writer.writeheader()
-        total = len(vehicles) * len(waves) * len(e.strategies) * e.seeds
-        task = progress.add_task("episodes", total=total)
+        task = progress.add_task("episodes", total=sum(len(chunk) for _, chunk in units))
 
         def finish(finished: list[dict]) -> None:
-            for row in finished:
-                writer.writerow({k: _csv_value(v) for k, v in row.items()})
-            handle.flush()
-            rows.extend(finished)
-            progress.advance(task, len(finished))
+            with lock:
+                for row in finished:
+                    writer.writerow({k: _csv_value(v) for k, v in row.items()})
+                handle.flush()
+                rows.extend(finished)
+                progress.advance(task, len(finished))
 
-        for vehicle_cfg in vehicles:
-            specs = [
-                EpisodeSpec(vehicle_cfg.name, w.name, s, i) for w in waves for s in e.strategies for i in range(e.seeds)
-            ]
-            size = e.batch_size or len(specs)
-            for start in range(0, len(specs), size):
-                chunk = specs[start : start + size]
-                chunk_traces = {j: Trace(spec) for j, spec in enumerate(chunk) if spec.seed < e.traces}
-                progress.update(task, description=f"{vehicle_cfg.name}")
-                simulate(
-                    chunk, config, loaded[vehicle_cfg.name], vehicle_cfg, tracks, starts, shared, finish, chunk_traces
-                )
+        def run(unit: tuple[VehicleConfig, list[EpisodeSpec]]) -> None:
+            vehicle_cfg, chunk = unit
+            shared = {s: policy.fresh() for s in e.strategies if STRATEGIES[s].needs_policy}
+            chunk_traces = {j: Trace(spec) for j, spec in enumerate(chunk) if spec.seed < e.traces}
+            simulate(
+                chunk, config, loaded[vehicle_cfg.name], vehicle_cfg, tracks, starts, shared, finish, chunk_traces, stop
+            )
+            with lock:
                 traces.extend(chunk_traces.values())
+
+        workers = min(e.threads or os.cpu_count() or 1, len(units))
+        if workers <= 1:
+            for unit in units:
+                run(unit)
+        else:
+            with ThreadPoolExecutor(workers) as pool:
+                futures = [pool.submit(run, unit) for unit in units]
+                try:
+                    for future in futures:
+                        future.result()
+                except BaseException:
+                    stop.set()
+                    raise
     wall = time.perf_counter() - started
     rows.sort(key=_sort_key)
     with open(path, "w", newline="") as handle:
