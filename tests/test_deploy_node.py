@@ -147,3 +147,38 @@ def test_filter_lag_matches_its_stated_value_and_rates_converge():
     measured_lag = (state.h - (1.0 + speed * state.t)) / -speed
     assert measured_lag == pytest.approx(lag_h, rel=1e-3)
     assert lag_rate > lag_h
+
+
+def test_climb_failsafe_is_bounded_then_holds():
+    commander, _ = make_commander(failsafe="climb", failsafe_climb_s=1.0)
+    tel = telemetry_over_pad(0.0)
+    tel.tag_time = None  # never seen
+    assert commander.tick(tel, 0.0).v_ned[2] < 0  # climbing
+    tel.last_message = tel.position_time = tel.attitude_time = 1.5
+    assert commander.tick(tel, 1.5).v_ned == pytest.approx([0.0, 0.0, 0.0])  # the outage lasts: hold
+    fresh = fly_fresh(commander, 3, start=2.0)
+    assert fresh[-1].mode != "failsafe"
+    assert commander.outage_start is None  # a new outage climbs again
+
+
+def test_telemetry_reads_mavlink_messages_into_enu_and_ignores_a_ground_start():
+    pytest.importorskip("pymavlink")
+    from wavelander.deploy.frames import FLU_FRD, mat_to_quat
+    from wavelander.deploy.mavlink_node import open_connection
+
+    mav = open_connection("udpout:127.0.0.1:9", 1, 1).mav  # encoding only: nothing is sent
+    tel = Telemetry()
+    tel.absorb(mav.local_position_ned_encode(0, 1.0, 2.0, -3.0, 0.1, 0.2, 0.3), 1.0)
+    assert tel.position == pytest.approx([2.0, 1.0, 3.0])  # north 1, east 2, 3 m up
+    assert tel.velocity == pytest.approx([0.2, 0.1, -0.3])
+    r_frd_pad = FLU_FRD @ euler_to_mat(0.1, -0.2, 0.0)
+    q = [float(c) for c in mat_to_quat(r_frd_pad)]
+    tel.absorb(mav.landing_target_encode(5_000_000, 0, 12, 0, 0, 1.0, 0, 0, 0.1, -0.2, 1.0, q, 2, 1), 1.0)
+    assert tel.tag_position == pytest.approx([0.1, 0.2, -1.0])  # FRD (0.1, -0.2, 1.0 down) in FLU
+    assert tel.tag_rotation == pytest.approx(euler_to_mat(0.1, -0.2, 0.0), abs=1e-9)
+    assert tel.tag_stamp == pytest.approx(5.0)
+    tel.absorb(mav.extended_sys_state_encode(0, 1), 1.0)  # on the ground before any flight: not a touchdown
+    assert not tel.landed
+    tel.absorb(mav.extended_sys_state_encode(0, 2), 2.0)
+    tel.absorb(mav.extended_sys_state_encode(0, 1), 3.0)
+    assert tel.landed

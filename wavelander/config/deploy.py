@@ -100,6 +100,8 @@ class DeployConfig:
     """What to command when the estimate or the link goes stale: 'climb' (away from the deck) or 'hold'."""
     climb_speed_mps: float = bounded(0.3, gt=0.0)
     """Upward speed of the 'climb' failsafe."""
+    failsafe_climb_s: float = bounded(3.0, ge=0.0)
+    """The 'climb' failsafe climbs for at most this long per outage, then holds."""
     link_timeout_s: float = bounded(1.5, gt=0.0)
     """The link is lost when nothing at all arrived for this long (HEARTBEAT comes at 1 Hz)."""
     state_timeout_s: float = bounded(0.25, gt=0.0)

@@ -44,6 +44,7 @@ MAV_CMD_DO_SET_MODE = 176
 MAV_CMD_COMPONENT_ARM_DISARM = 400
 MAV_RESULT_ACCEPTED = 0
 MAV_LANDED_STATE_ON_GROUND = 1
+MAV_LANDED_STATE_IN_AIR = 2
 ARDUCOPTER_GUIDED = 4
 """ArduCopter's GUIDED custom mode."""
 PX4_MAIN_OFFBOARD = 6
@@ -82,6 +83,9 @@ class Telemetry:
     tag_position: np.ndarray = field(default_factory=lambda: np.zeros(3))
     tag_rotation: np.ndarray = field(default_factory=lambda: np.eye(3))
     landed: bool = False
+    """The autopilot reports the vehicle on the ground after having reported it in the air (a node started on the
+    ground never takes that for a touchdown)."""
+    airborne: bool = False
     acks: dict[int, int] = field(default_factory=dict)
 
     def absorb(self, msg: Any, now: float) -> None:
@@ -111,7 +115,8 @@ class Telemetry:
             self.tag_position = FLU_FRD @ np.array([msg.x, msg.y, msg.z])
             self.tag_rotation = FLU_FRD @ quat_to_mat(np.array(msg.q, dtype=float))
         elif kind == "EXTENDED_SYS_STATE":
-            self.landed = msg.landed_state == MAV_LANDED_STATE_ON_GROUND
+            self.airborne |= msg.landed_state == MAV_LANDED_STATE_IN_AIR
+            self.landed = self.airborne and msg.landed_state == MAV_LANDED_STATE_ON_GROUND
         elif kind == "COMMAND_ACK":
             self.acks[msg.command] = msg.result
 
@@ -157,6 +162,7 @@ class Commander:
         self.align_speed_mps = align_speed_mps
         self.hold_ticks = round(align_hold_s / dt)
         self.filter = PadFilter(cfg.filter_alpha, cfg.tag_period_s)
+        self.outage_start: float | None = None
         self.reset()
 
     def reset(self) -> None:
@@ -184,17 +190,22 @@ class Commander:
             return f"tag estimate stale: last seen {age(tel.tag_time):.2f} s ago"
         return ""
 
-    def failsafe(self, reason: str) -> Decision:
-        """Hold or climb, and forget everything that assumed a continuous estimate."""
+    def failsafe(self, reason: str, now: float) -> Decision:
+        """Climb (for at most failsafe_climb_s per outage) or hold, and forget everything that assumed a
+        continuous estimate."""
         self.reset()
-        climb = self.cfg.climb_speed_mps if self.cfg.failsafe == "climb" else 0.0
+        if self.outage_start is None:
+            self.outage_start = now
+        climbing = self.cfg.failsafe == "climb" and now - self.outage_start < self.cfg.failsafe_climb_s
+        climb = self.cfg.climb_speed_mps if climbing else 0.0
         return Decision(guard_setpoint(enu_to_ned([0.0, 0.0, climb]), fresh=False), "failsafe", reason)
 
     def tick(self, tel: Telemetry, now: float) -> Decision:
         """One control period: the setpoint from the freshest telemetry."""
         reason = self.staleness(tel, now)
         if reason:
-            return self.failsafe(reason)
+            return self.failsafe(reason, now)
+        self.outage_start = None
         if tel.tag_stamp != self.used_stamp:
             self.used_stamp = tel.tag_stamp
             geometry = pad_geometry(tel.tag_position, tel.tag_rotation, tel.rotation, self.gear_offset)
