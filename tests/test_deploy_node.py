@@ -163,19 +163,19 @@ def test_climb_failsafe_is_bounded_then_holds():
 
 def test_telemetry_reads_mavlink_messages_into_enu_and_ignores_a_ground_start():
     pytest.importorskip("pymavlink")
-    from wavelander.deploy.frames import FLU_FRD, mat_to_quat
-    from wavelander.deploy.mavlink_node import open_connection
+    from wavelander.deploy.mavlink_node import encode_landing_target, open_connection
 
     mav = open_connection("udpout:127.0.0.1:9", 1, 1).mav  # encoding only: nothing is sent
     tel = Telemetry()
     tel.absorb(mav.local_position_ned_encode(0, 1.0, 2.0, -3.0, 0.1, 0.2, 0.3), 1.0)
     assert tel.position == pytest.approx([2.0, 1.0, 3.0])  # north 1, east 2, 3 m up
     assert tel.velocity == pytest.approx([0.2, 0.1, -0.3])
-    r_frd_pad = FLU_FRD @ euler_to_mat(0.1, -0.2, 0.0)
-    q = [float(c) for c in mat_to_quat(r_frd_pad)]
-    tel.absorb(mav.landing_target_encode(5_000_000, 0, 12, 0, 0, 1.0, 0, 0, 0.1, -0.2, 1.0, q, 2, 1), 1.0)
-    assert tel.tag_position == pytest.approx([0.1, 0.2, -1.0])  # FRD (0.1, -0.2, 1.0 down) in FLU
-    assert tel.tag_rotation == pytest.approx(euler_to_mat(0.1, -0.2, 0.0), abs=1e-9)
+    r_body_pad = euler_to_mat(0.1, -0.2, 0.0)
+    message = encode_landing_target(mav, 5_000_000, r_body_pad, np.array([0.1, 0.2, -1.0]))
+    assert (message.frame, message.x, message.y, message.z) == (12, pytest.approx(0.1), pytest.approx(-0.2), 1.0)
+    tel.absorb(message, 1.0)
+    assert tel.tag_position == pytest.approx([0.1, 0.2, -1.0], abs=1e-6)  # through FRD on the wire and back
+    assert tel.tag_rotation == pytest.approx(r_body_pad, abs=1e-6)
     assert tel.tag_stamp == pytest.approx(5.0)
     tel.absorb(mav.extended_sys_state_encode(0, 1), 1.0)  # on the ground before any flight: not a touchdown
     assert not tel.landed

@@ -90,6 +90,8 @@ class DeployConfig:
 
     connect: str = "udpin:127.0.0.1:14540"
     """pymavlink connection string: udpin:HOST:PORT (SITL, companion), tcp:HOST:PORT, /dev/ttyACM0 (serial)."""
+    baud: int = bounded(921600, gt=0)
+    """Serial baud rate when connect names a serial device (ignored for UDP and TCP)."""
     policy: str | None = None
     """Exported TorchScript policy (policy.pt or its folder); None picks the newest under output_dir."""
     autopilot: str = "auto"

@@ -28,7 +28,7 @@ from wavelander.config import RootConfig
 from wavelander.config.deploy import DeployConfig
 from wavelander.config.vehicle import VehicleConfig
 from wavelander.deploy.estimator import PadFilter, pad_geometry
-from wavelander.deploy.frames import FLU_FRD, attitude_to_quat_enu, enu_to_ned, ned_to_enu, quat_to_mat
+from wavelander.deploy.frames import FLU_FRD, attitude_to_quat_enu, enu_to_ned, mat_to_quat, ned_to_enu, quat_to_mat
 from wavelander.errors import WavelanderError
 from wavelander.observation import build_observation
 
@@ -256,7 +256,16 @@ class FlightResult:
     """(time, decision mode, NED velocity) of every setpoint sent."""
 
 
-def open_connection(connect: str, system: int, component: int) -> Any:
+def encode_landing_target(mav: Any, t_usec: int, r_body_pad: np.ndarray, p_body_pad: np.ndarray) -> Any:
+    """The tag estimate as the node reads it: LANDING_TARGET in BODY_FRD with the pad reference point (x, y, z)
+    and the pad's orientation q relative to the body (what a camera process running TagDetector publishes)."""
+    x, y, z = (float(c) for c in FLU_FRD @ np.asarray(p_body_pad))
+    q = [float(c) for c in mat_to_quat(FLU_FRD @ np.asarray(r_body_pad))]
+    distance = float(np.linalg.norm(p_body_pad))
+    return mav.landing_target_encode(t_usec, 0, MAV_FRAME_BODY_FRD, 0.0, 0.0, distance, 0.0, 0.0, x, y, z, q, 2, 1)
+
+
+def open_connection(connect: str, system: int, component: int, baud: int = 115200) -> Any:
     """A MAVLink 2 pymavlink connection (LANDING_TARGET's x, y, z and q are MAVLink 2 extension fields)."""
     try:
         from pymavlink import mavutil
@@ -267,7 +276,7 @@ def open_connection(connect: str, system: int, component: int) -> Any:
     os.environ["MAVLINK20"] = "1"
     try:
         return mavutil.mavlink_connection(
-            connect, source_system=system, source_component=component, dialect="ardupilotmega"
+            connect, baud=baud, source_system=system, source_component=component, dialect="ardupilotmega"
         )
     except (OSError, ValueError) as error:
         raise WavelanderError(
@@ -279,8 +288,8 @@ def open_connection(connect: str, system: int, component: int) -> Any:
 class Link:
     """A pymavlink connection: non-blocking receive into Telemetry, velocity setpoints and commands out."""
 
-    def __init__(self, connect: str, source_system: int = 1) -> None:
-        self.conn = open_connection(connect, source_system, COMPANION_COMPONENT)
+    def __init__(self, connect: str, source_system: int = 1, baud: int = 115200) -> None:
+        self.conn = open_connection(connect, source_system, COMPANION_COMPONENT, baud)
         self.start = time.monotonic()
 
     def poll(self, tel: Telemetry, now: float) -> None:
@@ -479,7 +488,8 @@ def build_commander(config: RootConfig, log: Callable[[str], None] = print) -> C
 
 def build_node(config: RootConfig, log: Callable[[str], None] = print) -> OffboardNode:
     """The node of a composed config, on the link config.deploy.connect."""
-    return OffboardNode(Link(config.deploy.connect), build_commander(config, log), config.deploy, log)
+    cfg = config.deploy
+    return OffboardNode(Link(cfg.connect, baud=cfg.baud), build_commander(config, log), cfg, log)
 
 
 def write_flight(result: FlightResult, ctx: Any) -> dict:

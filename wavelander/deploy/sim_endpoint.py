@@ -25,7 +25,7 @@ import numpy as np
 
 from wavelander.config import RootConfig
 from wavelander.config.deploy import MavlinkSimConfig
-from wavelander.deploy.frames import FLU_FRD, enu_to_ned, flu_to_frd, mat_to_quat, ned_to_enu, quat_enu_to_attitude
+from wavelander.deploy.frames import enu_to_ned, flu_to_frd, mat_to_quat, ned_to_enu, quat_enu_to_attitude
 from wavelander.deploy.loop import true_tag
 from wavelander.deploy.mavlink_node import (
     ARDUCOPTER_GUIDED,
@@ -33,13 +33,13 @@ from wavelander.deploy.mavlink_node import (
     MAV_AUTOPILOT_PX4,
     MAV_CMD_COMPONENT_ARM_DISARM,
     MAV_CMD_DO_SET_MODE,
-    MAV_FRAME_BODY_FRD,
     MAV_FRAME_LOCAL_NED,
     MAV_MODE_FLAG_CUSTOM_MODE_ENABLED,
     MAV_MODE_FLAG_SAFETY_ARMED,
     MAV_RESULT_ACCEPTED,
     PX4_MAIN_OFFBOARD,
     VELOCITY_ONLY_MASK,
+    encode_landing_target,
     open_connection,
 )
 from wavelander.deploy.plant import CascadePlant, Plant
@@ -203,12 +203,7 @@ class MavlinkEndpoint:
         r_body_pad, p_body = seen
         p_body = p_body + self.rng.normal(0.0, self.cfg.tag_noise_m, 3)
         r_body_pad = r_body_pad @ _small_rotation(self.rng.normal(0.0, self.cfg.tag_noise_rad, 3))
-        x, y, z = (float(c) for c in FLU_FRD @ p_body)
-        q = [float(c) for c in mat_to_quat(FLU_FRD @ r_body_pad)]
-        t_usec = int(self.plant.time * 1e6)
-        return self.conn.mav.landing_target_encode(
-            t_usec, 0, MAV_FRAME_BODY_FRD, 0.0, 0.0, float(np.linalg.norm(p_body)), 0.0, 0.0, x, y, z, q, 2, 1
-        )
+        return encode_landing_target(self.conn.mav, int(self.plant.time * 1e6), r_body_pad, p_body)
 
     def serve(self, stop: threading.Event | None = None, linger_s: float = 1.0) -> EndpointReport:
         """Run in real time until duration_s, `stop`, or linger_s after touchdown."""
