@@ -86,29 +86,39 @@ def test_first_calm_window_skips_runs_too_short_or_over_before_the_earliest_arri
     assert first_calm_window(tilt, 0.1, 0.1, 0.5) is None
 
 
-def test_oracle_planner_picks_the_lowest_tilt_reachable_instant_within_the_limit() -> None:
+def test_oracle_planner_picks_the_lowest_tilt_reachable_instant() -> None:
     dt, steps = 0.02, 300
     tilt = np.full(steps + 1, 0.3)
-    tilt[25] = 0.0  # 0.5 s ahead: unreachable from 1 m at 0.45 m/s
+    tilt[25] = 0.0  # 0.5 s ahead: unreachable from 1 m at 0.4 m/s
     tilt[150] = 0.04  # 3 s ahead: reachable
     tilt[250] = 0.06  # reachable but worse
-    plan = plan_touchdown(tilt, np.zeros(steps + 1), dt, h=1.0, w=0.0, tau=TAU, limit=LIMIT)
+    plan = plan_touchdown(tilt, np.zeros(steps + 1), dt, h=1.0, dive_speed=0.4, lead=0.2)
     assert plan.index == 150
     assert plan.score == pytest.approx(0.04)
-    assert -LIMIT <= plan.command < 0.0
+    assert plan.dive_start == pytest.approx(3.0 - 1.0 / 0.4)
+    assert plan.target_height == 0.0
 
 
 def test_oracle_planner_refuses_an_instant_whose_path_meets_the_rising_pad_first() -> None:
     dt, steps = 0.02, 300
     t = dt * np.arange(steps + 1)
-    heave = np.where((t > 2.0) & (t < 2.6), 0.25, 0.0)  # a crest rises through the straight path to the best instant
+    heave = np.where((t > 2.7) & (t < 2.9), 0.25, 0.0)  # a crest rises through the dive onto the best instant
     tilt = np.full(steps + 1, 0.3)
     tilt[150] = 0.0
     tilt[280] = 0.05
-    plan = plan_touchdown(tilt, heave, dt, h=0.6, w=0.0, tau=TAU, limit=LIMIT)
+    plan = plan_touchdown(tilt, heave, dt, h=0.6, dive_speed=0.4)
     assert plan.index == 280
-    none = plan_touchdown(np.zeros(3), np.zeros(3), dt, h=5.0, w=0.0, tau=TAU, limit=LIMIT)
-    assert none.index == -1 and none.command == 0.0
+    none = plan_touchdown(np.zeros(3), np.zeros(3), dt, h=5.0, dive_speed=0.4)
+    assert none.index == -1
+
+
+def test_oracle_planner_scores_the_worst_tilt_within_the_slack() -> None:
+    dt, steps = 0.02, 300
+    tilt = np.full(steps + 1, 0.3)
+    tilt[100] = 0.0  # a single calm sample
+    tilt[200:211] = 0.05  # a calm window 0.2 s long
+    plan = plan_touchdown(tilt, np.zeros(steps + 1), dt, h=0.5, dive_speed=0.4, slack_steps=5)
+    assert plan.index == 205
 
 
 def fly(strategy, config, pose: np.ndarray, wave_dt: float, h0: float, future: PadFuture | None = None):

@@ -82,13 +82,19 @@ class PredictiveConfig:
 class OracleConfig:
     """Upper bound: knows the pad's future motion and plans the touchdown instant with the lowest tilt."""
 
-    horizon_s: float = bounded(12.0, gt=0.0)
-    """Candidate touchdown instants span this far ahead, in seconds."""
+    horizon_s: float = bounded(30.0, gt=0.0)
+    """Candidate touchdown instants span this far ahead, in seconds (the protocol's motion ends at the time limit,
+    so the default sees the whole rest of the episode)."""
     slack_s: float = bounded(0.1, ge=0.0)
     """A candidate's score is the worst pad tilt within +-slack_s of it (robust to small timing errors)."""
     tie_tol: float = bounded(0.005, ge=0.0)
     """Candidates scoring within this of the best (rad) count as equal; the earliest of them wins."""
     replan_s: float = bounded(0.5, gt=0.0)
-    """Re-choose the touchdown instant every this many seconds (tracked to it in between, every tick)."""
+    """Re-choose the touchdown instant every this many seconds until the dive begins (then it is kept)."""
+    dive_speed: float = bounded(0.4, gt=0.0, le=0.45)
+    """Speed (m/s) of the final dive onto the pad, below the 0.45 m/s limit to leave the height feedback room."""
+    track_gain: float = bounded(2.0, ge=0.0)
+    """Height feedback gain (1/s) on top of the path's feed-forward speed."""
     response_tau_s: float = bounded(0.2, ge=0.0)
-    """Vertical velocity time constant (s) of the first-order response model the planner inverts."""
+    """Vertical velocity lag (s) of the vehicle: the feed-forward looks this far ahead, and no dive may start
+    sooner than this (vehicle gains: ~0.2 s)."""

@@ -187,14 +187,17 @@ def plan_touchdown(
     speed rather than a slow glide keeps the contact instant insensitive to small height errors. Score: worst tilt
     within +-slack_steps of k; among scores within tie_tol of the best, the earliest wins.
     """
-    k_max = len(tilt) - 1
-    t = dt * np.arange(1, k_max + 1)
+    k = np.arange(1, len(tilt))
     z0 = heave[0] + h
     drop = z0 - heave[1:]
-    start = t - drop / dive_speed
-    path = np.minimum(z0, heave[1:, None] + dive_speed * (t[:, None] - t[None, :]))
-    below = np.tril(path - heave[None, 1:] <= 0.0, k=-1)
-    reachable = (drop >= 0.0) & (start >= lead) & ~below.any(axis=1)
+    start = k * dt - drop / dive_speed
+    hold_clear = np.maximum.accumulate(np.r_[-np.inf, heave[1:-1]]) < z0
+    span = int(np.ceil(max(drop.max(), 0.0) / (dive_speed * dt))) + 1
+    earlier = k[:, None] - np.arange(1, span + 1)[None, :]
+    valid = earlier >= 1
+    path = np.minimum(z0, heave[1:, None] + dive_speed * dt * (k[:, None] - earlier))
+    below = valid & (path - heave[np.maximum(earlier, 0)] <= 0.0)
+    reachable = (drop >= 0.0) & (start >= lead) & hold_clear & ~below.any(axis=1)
     if not reachable.any():
         return TouchdownPlan(index=-1, target_height=float("nan"), dive_start=float("inf"), score=float("inf"))
     padded = np.pad(tilt, slack_steps, mode="edge")
@@ -292,7 +295,6 @@ class Oracle(Strategy):
             target_time, target_height, hold, _ = self.plan[row]
             if np.isnan(target_time):
                 continue
-            ahead, _ = dive_reference(now + c.response_tau_s, target_time, target_height, hold, c.dive_speed)
             height, _ = dive_reference(now, target_time, target_height, hold, c.dive_speed)
             _, speed = dive_reference(now + c.response_tau_s, target_time, target_height, hold, c.dive_speed)
             out[j] = speed + c.track_gain * (height - z)
