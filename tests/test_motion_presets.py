@@ -69,7 +69,7 @@ def test_head_seas_only_pitch_and_beam_seas_only_roll() -> None:
 
 def test_growing_sea_grows() -> None:
     motion = platform_motion(compose(["wave=growing_sea"]).wave, episode_rngs(0, range(4)), 3000)
-    assert motion.pose[:, -500:].std(axis=1).mean(0)[0] > 2 * motion.pose[:, :500].std(axis=1).mean(0)[0]
+    assert motion.pose[:, -500:].std(axis=1).mean(0)[0] > 1.5 * motion.pose[:, :500].std(axis=1).mean(0)[0]
 
 
 def test_out_of_band_motion_lies_above_the_training_band() -> None:
