@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from omegaconf import OmegaConf
 
-from wavelander.config import config_dir
+from wavelander.config import compose, config_dir
 from wavelander.config.disturbance import DisturbanceConfig
 from wavelander.config.fields import validate
 from wavelander.errors import ConfigError
@@ -20,7 +20,9 @@ from wavelander.evaluation.disturbances import (
     draw_disturbance,
     gust_force,
     latency_ticks,
+    scaled_vehicle,
 )
+from wavelander.sim.vehicle import load_vehicle
 
 STEPS = 200
 
@@ -101,3 +103,14 @@ def test_disturbance_presets_fit_the_schema(path: Path) -> None:
 def test_inverted_gust_onset_is_refused() -> None:
     with pytest.raises(ConfigError, match="gust_start_min_s"):
         validate(DisturbanceConfig(gust_start_min_s=9.0, gust_start_max_s=8.0))
+
+
+def test_scaled_vehicle_changes_only_mass_and_inertia() -> None:
+    cfg = compose([])
+    nominal = load_vehicle(cfg.vehicle, cfg.eval.physics_dt)
+    heavy = scaled_vehicle(nominal, 1.45)
+    assert heavy.mass == pytest.approx(1.45 * nominal.mass)
+    np.testing.assert_allclose(heavy.inertia, 1.45 * nominal.inertia)
+    np.testing.assert_array_equal(heavy.allocation, nominal.allocation)
+    np.testing.assert_array_equal(heavy.gear_point, nominal.gear_point)
+    assert scaled_vehicle(nominal, 1.0) is nominal
