@@ -164,8 +164,8 @@ class CascadedController:
         target_xy: np.ndarray,
         target_vxy: np.ndarray,
         v_ref_z: np.ndarray,
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """Actuator commands [B, nu] and the velocity reference [B, 3] for one physics step.
+    ) -> np.ndarray:
+        """Actuator commands [B, nu] for one physics step.
 
         position, velocity: world [B, 3] of the body origin; rotation: body-to-world [B, 3, 3]; omega: body-frame
         angular velocity [B, 3]; target_xy, target_vxy: pad centre and its velocity [B, 2]; v_ref_z: [B].
@@ -189,4 +189,4 @@ class CascadedController:
         body_z = rotation[:, :, 2]
         thrust = self.vehicle.mass * np.maximum((a_des * body_z).sum(-1), 0.0)
         torque = attitude_torque(rotation, omega, desired_rotation(z_des), self.vehicle.inertia, g)
-        return mix(thrust, torque, self.vehicle), v_ref
+        return mix(thrust, torque, self.vehicle)

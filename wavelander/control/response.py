@@ -40,7 +40,7 @@ def fly(
         t = k * dt
         position, rotation, velocity, omega = scene.state()
         xy, vxy = target(t)
-        ctrl, _ = controller(position, velocity, rotation, omega, xy, vxy, v_ref_z(t))
+        ctrl = controller(position, velocity, rotation, omega, xy, vxy, v_ref_z(t))
         log["position"].append(position)
         log["velocity"].append(velocity)
         log["body_z"].append(rotation[:, :, 2])

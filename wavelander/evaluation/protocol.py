@@ -147,6 +147,12 @@ def gear_kinematics(
 class EpisodeBatch:
     """B episodes of one vehicle in one batched scene, with every per-episode array the loop needs."""
 
+    PER_EPISODE = (
+        "ids", "pose", "rate", "pad_velocity", "strategy_of", "noise", "engaged", "aligned_ticks", "align_time",
+        "previous_tilt", "v_ref_z", "going_up", "retreats", "max_tilt", "max_body_tilt", "done",
+    )  # fmt: skip
+    """Per-episode arrays (first axis = episode), shrunk together when finished episodes are dropped."""
+
     def __init__(
         self,
         specs: list[EpisodeSpec],
@@ -160,7 +166,6 @@ class EpisodeBatch:
     ) -> None:
         e = config.eval
         n = len(specs)
-        self.specs = list(specs)
         self.config = config
         self.vehicle = vehicle
         self.ids = np.arange(n)
@@ -204,24 +209,7 @@ class EpisodeBatch:
         """Drop finished episodes: rebuild the scene with the survivors' exact state and shrink every array."""
         for k, strategy in enumerate(self.strategies):
             strategy.keep(mask[self.strategy_of == k])
-        for name in (
-            "ids",
-            "pose",
-            "rate",
-            "pad_velocity",
-            "strategy_of",
-            "noise",
-            "engaged",
-            "aligned_ticks",
-            "align_time",
-            "previous_tilt",
-            "v_ref_z",
-            "going_up",
-            "retreats",
-            "max_tilt",
-            "max_body_tilt",
-            "done",
-        ):
+        for name in self.PER_EPISODE:
             setattr(self, name, getattr(self, name)[mask])
         self.controller.keep(mask)
         qpos, qvel = self.scene.qpos[mask].copy(), self.scene.qvel[mask].copy()
@@ -329,7 +317,7 @@ def simulate(
                         engaged=batch.engaged[i],
                         contact=0,
                     )
-        ctrl, _ = batch.controller(position, velocity, rotation, omega, pad_xy, batch.pad_velocity, batch.v_ref_z)
+        ctrl = batch.controller(position, velocity, rotation, omega, pad_xy, batch.pad_velocity, batch.v_ref_z)
         batch.scene.apply(ctrl, rotation)
         batch.scene.set_pads(pad_position, pad_quat)
         batch.scene.step()
