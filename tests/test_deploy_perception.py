@@ -155,6 +155,44 @@ def rendered_flight(folder: str) -> dict:
     return json.loads((Path(folder) / "render.json").read_text())
 
 
+def compared_flights(folder: str) -> list[dict]:
+    """eval-perception for one seed of the 30 deg preset (child process only): its perception.csv rows."""
+    import csv
+    from pathlib import Path
+    from types import SimpleNamespace
+
+    from rich.console import Console
+
+    from wavelander.config import compose
+    from wavelander.config.deploy import DeployConfig
+    from wavelander.deploy.compare import eval_perception
+
+    config = compose(["wave=30deg"])
+    config.deploy = DeployConfig(policy=str(Path(folder) / "exported"))
+    ctx = SimpleNamespace(
+        run_dir=Path(folder),
+        console=Console(stderr=True),
+        log_metrics=lambda *a, **k: None,
+        log_artifact=lambda *a, **k: None,
+    )
+    eval_perception(config, ctx, seeds=1)
+    with (Path(folder) / "perception.csv").open() as f:
+        return list(csv.DictReader(f))
+
+
+@pytest.mark.slow
+def test_eval_perception_flies_the_same_seed_on_state_and_on_rendered_tags(tmp_path):
+    pytest.importorskip("pupil_apriltags")
+    save_descending_policy(tmp_path / "exported")
+    state, apriltag = run_child("compare", str(tmp_path))
+    assert (state["perception"], apriltag["perception"]) == ("state", "apriltag")
+    assert state["landed"] == apriltag["landed"] == "True"
+    assert float(state["tag_misses"]) == 0
+    assert float(apriltag["h_error_mean"]) < 0.03
+    # same seed, same policy: touchdown within a few control periods of each other
+    assert abs(float(state["time_to_touchdown"]) - float(apriltag["time_to_touchdown"])) < 0.5
+
+
 def test_render_stage_lands_through_rendered_frames_and_writes_an_mp4(tmp_path):
     pytest.importorskip("pupil_apriltags")
     imageio_ffmpeg = pytest.importorskip("imageio_ffmpeg")
@@ -176,4 +214,5 @@ if __name__ == "__main__":
     if not gl_available():
         print(f"MUJOCO_GL={os.environ.get('MUJOCO_GL')}: no context")
         sys.exit(77)
-    print(json.dumps(rendered_errors() if sys.argv[1] == "errors" else rendered_flight(sys.argv[2])))
+    modes = {"errors": rendered_errors, "render": rendered_flight, "compare": compared_flights}
+    print(json.dumps(modes[sys.argv[1]](*sys.argv[2:])))
