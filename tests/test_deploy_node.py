@@ -182,3 +182,35 @@ def test_telemetry_reads_mavlink_messages_into_enu_and_ignores_a_ground_start():
     tel.absorb(mav.extended_sys_state_encode(0, 2), 2.0)
     tel.absorb(mav.extended_sys_state_encode(0, 1), 3.0)
     assert tel.landed
+
+
+def ros_pose(x, y, z, quat=(1.0, 0.0, 0.0, 0.0), stamp=0.0):
+    """A stand-in for geometry_msgs/PoseStamped (ROS 2 is not installed here)."""
+    from types import SimpleNamespace as N
+
+    w, qx, qy, qz = quat
+    sec = int(stamp)
+    return N(
+        header=N(stamp=N(sec=sec, nanosec=round((stamp - sec) * 1e9))),
+        pose=N(position=N(x=x, y=y, z=z), orientation=N(w=w, x=qx, y=qy, z=qz)),
+    )
+
+
+def test_ros2_adapters_feed_the_same_commander_and_publish_enu():
+    from types import SimpleNamespace as N
+
+    from wavelander.deploy.ros2_node import absorb_pad, absorb_pose, absorb_velocity, setpoint
+
+    commander, _ = make_commander(failsafe="climb", climb_speed_mps=0.3)
+    tel = Telemetry()
+    for k in range(10):
+        now = k * DT
+        absorb_pose(tel, ros_pose(0.0, 0.0, 1.05), now)
+        absorb_velocity(tel, N(twist=N(linear=N(x=0.0, y=0.0, z=0.0))), now)
+        absorb_pad(tel, ros_pose(0.0, 0.0, -1.05, stamp=now), now)
+        decision = commander.tick(tel, now)
+    assert tel.tag_stamp == pytest.approx(9 * DT)
+    assert decision.mode == "policy"
+    assert vars(setpoint(decision)) == pytest.approx({"x": 0.0, "y": 0.0, "z": -0.4})  # ENU: down is negative
+    stale = commander.tick(tel, 1.0)
+    assert vars(setpoint(stale))["z"] == pytest.approx(0.3)  # climbing away
