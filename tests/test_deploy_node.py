@@ -214,3 +214,64 @@ def test_ros2_adapters_feed_the_same_commander_and_publish_enu():
     assert vars(setpoint(decision)) == pytest.approx({"x": 0.0, "y": 0.0, "z": -0.4})  # ENU: down is negative
     stale = commander.tick(tel, 1.0)
     assert vars(setpoint(stale))["z"] == pytest.approx(0.3)  # climbing away
+
+
+class FakeLink:
+    """A link whose autopilot is ArduPilot in GUIDED, armed, streaming fresh state over the pad; `script(n, tel)`
+    runs at the n-th poll to inject a fault."""
+
+    def __init__(self, script) -> None:
+        self.polls = 0
+        self.sent: list[np.ndarray] = []
+        self.script = script
+
+    def poll(self, tel: Telemetry, now: float) -> None:
+        self.polls += 1
+        fresh = telemetry_over_pad(now, stamp=now)
+        for name in ("last_message", "position_time", "attitude_time", "tag_time", "tag_stamp", "tag_position"):
+            setattr(tel, name, getattr(fresh, name))
+        tel.heartbeat_time, tel.autopilot, tel.armed, tel.custom_mode = now, 3, True, 4
+        self.script(self.polls, tel)
+
+    def send_velocity(self, tel: Telemetry, v_ned: np.ndarray) -> None:
+        self.sent.append(np.array(v_ned))
+
+    def command(self, tel: Telemetry, command: int, *params: float) -> None:
+        pass
+
+
+def fake_node(script):
+    from wavelander.deploy.mavlink_node import OffboardNode
+
+    commander, _ = make_commander(max_duration_s=3.0)
+    link = FakeLink(script)
+    return OffboardNode(link, commander, commander.cfg, log=lambda _: None), link
+
+
+def test_ctrl_c_leaves_the_vehicle_holding():
+    def interrupt(n, tel):
+        if n == 60:
+            raise KeyboardInterrupt
+
+    node, link = fake_node(interrupt)
+    with pytest.raises(KeyboardInterrupt):
+        node.fly()
+    assert node.result.outcome == "interrupted"
+    assert any(v[2] > 0 for v in link.sent)  # it was descending
+    assert all(v == pytest.approx([0.0, 0.0, 0.0]) for v in link.sent[-3:])
+
+
+def test_pilot_switching_out_of_guided_stops_the_node():
+    sent_at_switch = []
+
+    def override(n, tel):
+        if n == 61:
+            sent_at_switch.append(len(link.sent))
+        if n > 60:
+            tel.custom_mode = 5  # LOITER
+
+    node, link = fake_node(override)
+    result = node.fly()
+    assert result.outcome == "mode_changed"
+    assert "left the offboard mode" in result.events[-1]
+    assert len(link.sent) == sent_at_switch[0]  # not one setpoint after the switch

@@ -246,8 +246,8 @@ class FlightResult:
     """How a flight ended and what the node did."""
 
     outcome: str
-    """'landed', 'timeout' (failsafe or hold until max_duration_s), 'mode_refused', 'arming_refused' or
-    'mode_changed'."""
+    """'landed', 'timeout' (failsafe or hold until max_duration_s), 'mode_refused', 'arming_refused',
+    'mode_changed' or 'interrupted'."""
     events: list[str]
     ticks: int = 0
     failsafe_ticks: int = 0
@@ -417,9 +417,23 @@ class OffboardNode:
         return True
 
     def fly(self) -> FlightResult:
-        """Connect, then land: one decision per control period until touchdown, a mode change or the limit."""
-        if not self.connect():
-            return self.result
+        """Connect, then land: one decision per control period until touchdown, a mode change or the limit.
+
+        Ctrl-C leaves the vehicle holding: an autopilot keeps flying the last velocity setpoint for a while
+        (ArduPilot GUIDED for 3 s), which must not be a descent.
+        """
+        try:
+            if self.connect():
+                self._land()
+        except KeyboardInterrupt:
+            for _ in range(3):
+                self._send(Decision(np.zeros(3), "wait", "interrupted"), fresh=False)
+            self._event("interrupted: zero-velocity setpoints sent, the vehicle holds")
+            self.result.outcome = "interrupted"
+            raise
+        return self.result
+
+    def _land(self) -> None:
         dt = self.commander.dt
         start = next_tick = time.monotonic()
         last_kind = ""
@@ -431,11 +445,11 @@ class OffboardNode:
                 self._send(Decision(np.zeros(3), "wait", "landed"), fresh=False)
                 self.link.command(self.tel, MAV_CMD_COMPONENT_ARM_DISARM, 0)
                 self.result.outcome = "landed"
-                return self.result
+                return
             if self.tel.heartbeat_time is not None and not self.in_offboard_mode():
                 self._event("the autopilot left the offboard mode (pilot override?); the node stops commanding")
                 self.result.outcome = "mode_changed"
-                return self.result
+                return
             decision = self.commander.tick(self.tel, now)
             kind = f"{decision.mode}: {decision.reason.split(':')[0]}"
             if kind != last_kind:
@@ -445,11 +459,10 @@ class OffboardNode:
             self.result.ticks += 1
             self.result.failsafe_ticks += decision.mode == "failsafe"
             self.result.policy_ticks += decision.mode == "policy"
-            next_tick += dt
+            next_tick = max(next_tick + dt, time.monotonic() - dt)  # after a stall, no burst of catch-up ticks
             time.sleep(max(0.0, next_tick - time.monotonic()))
         self._event(f"no touchdown within {self.cfg.max_duration_s:.0f} s; holding")
         self._send(Decision(np.zeros(3), "wait", "timeout"), fresh=False)
-        return self.result
 
 
 def gear_offset(config: RootConfig) -> np.ndarray:
