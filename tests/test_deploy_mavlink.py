@@ -151,3 +151,40 @@ def test_lands_through_latency_and_loss(policy_dir, tmp_path):
     assert result.outcome == "landed", result.events
     assert report.touchdown["success"]
     assert np.isfinite(report.touchdown["impact_speed"])
+
+
+def test_endpoint_accepts_only_the_velocity_mask_and_holds_after_the_setpoint_timeout(tmp_path):
+    """A raw MAVLink client (no node): a position setpoint is refused, a velocity stream is flown, and the
+    vehicle holds once the stream stops for longer than the time-out."""
+    import time
+
+    from wavelander.deploy.mavlink_node import VELOCITY_ONLY_MASK, open_connection
+
+    config = compose(["wave.tilt_bound_deg=2", "wave.heave_bound_m=0.02", f"output_dir={tmp_path}"])
+    config.deploy = DeployConfig()
+    port = free_port()
+    config.deploy.sim.connect = f"udpout:127.0.0.1:{port}"
+    config.deploy.sim.duration_s = 4.0
+    endpoint = build_endpoint(config)
+    holder = {}
+    thread = threading.Thread(target=lambda: holder.update(report=endpoint.serve()), daemon=True)
+    client = open_connection(f"udpin:127.0.0.1:{port}", 1, 191)
+    thread.start()
+    assert client.recv_match(type="HEARTBEAT", blocking=True, timeout=3.0) is not None
+    client.mav.command_long_send(1, 1, 176, 0, 1, 4, 0, 0, 0, 0, 0)  # GUIDED
+    assert client.recv_match(type="COMMAND_ACK", blocking=True, timeout=2.0).result == 0
+    position_mask = 0b0000_1101_1111_1000  # position only
+    client.mav.set_position_target_local_ned_send(0, 1, 1, 1, position_mask, 0, 0, 0.5, 0, 0, 0, 0, 0, 0, 0, 0)
+    start = time.monotonic()
+    while time.monotonic() - start < 1.0:  # 1 s of 0.3 m/s descent at 20 Hz
+        client.mav.set_position_target_local_ned_send(0, 1, 1, 1, VELOCITY_ONLY_MASK, 0, 0, 0, 0, 0, 0.3, 0, 0, 0, 0, 0)
+        time.sleep(0.05)
+    stopped = endpoint.plant.time
+    thread.join(timeout=6.0)
+    client.close()
+    report = holder["report"]
+    assert report.setpoints_rejected == 1 and report.setpoints_accepted >= 15
+    commanded = {round(t, 1): v for t, _, v in report.track}
+    assert any(v == pytest.approx(-0.3) for v in commanded.values())  # NED +0.3 flown as ENU -0.3
+    late = [v for t, v in commanded.items() if t > stopped + config.deploy.sim.setpoint_timeout_s + 0.1]
+    assert late and all(v == 0.0 for v in late)
