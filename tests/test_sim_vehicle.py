@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 from pathlib import Path
 
 import numpy as np
@@ -90,4 +91,11 @@ def test_menagerie_models_hover_under_the_same_controller(name: str) -> None:
 def test_missing_menagerie_folder_is_a_config_error(tmp_path: Path) -> None:
     cfg = compose(["vehicle.source=menagerie", f"vehicle.menagerie_path={tmp_path}"])
     with pytest.raises(ConfigError, match="Menagerie model not found"):
+        load_vehicle(cfg.vehicle, 0.002)
+
+
+@pytest.mark.skipif(importlib.util.find_spec("mujoco_menagerie") is not None, reason="the package is installed")
+def test_menagerie_without_path_or_package_is_a_config_error() -> None:
+    cfg = compose(["vehicle.source=menagerie"])
+    with pytest.raises(ConfigError, match="mujoco-menagerie package"):
         load_vehicle(cfg.vehicle, 0.002)

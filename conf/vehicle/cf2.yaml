@@ -1,6 +1,6 @@
 # Bitcraze Crazyflie 2: physical parameters and their sources are in wavelander/sim/assets/cf2.xml.
 # Gains: attitude loop ~20 rad/s natural frequency (damping 0.8); vertical velocity loop kp_z = 5 1/s
-# (time constant ~0.2 s, inside the training env's randomised range, see tests/test_control_step.py).
+# (time constant ~0.2 s, inside the training env's randomised range, see tests/test_control_cascade.py).
 name: cf2
 source: builtin
 menagerie_path: null

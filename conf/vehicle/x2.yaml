@@ -1,6 +1,6 @@
 # Skydio X2: physical parameters and their sources are in wavelander/sim/assets/x2.xml.
 # Gains: the heavier vehicle gets a slower attitude loop (~15 rad/s) and velocity loop (kp_z = 4 1/s,
-# time constant ~0.25 s, inside the training env's randomised range, see tests/test_control_step.py).
+# time constant ~0.25 s, inside the training env's randomised range, see tests/test_control_cascade.py).
 name: x2
 source: builtin
 menagerie_path: null

@@ -3,7 +3,6 @@ batched scene need (mass, inertia, actuator allocation, landing gear) from the c
 
 from __future__ import annotations
 
-import importlib.util
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -49,31 +48,31 @@ class Vehicle:
     """[3] the lowest landing-gear point (centre of the feet, at their lowest z): the origin of h."""
 
 
-def menagerie_root(cfg: VehicleConfig) -> Path:
-    """Folder of the Menagerie model: the configured path, or the mujoco-menagerie package's copy."""
-    folder, _ = MENAGERIE_FILES[cfg.name]
-    if cfg.menagerie_path is not None:
-        return Path(cfg.menagerie_path)
-    spec = importlib.util.find_spec("mujoco_menagerie")
-    if spec is None or not spec.submodule_search_locations:
-        raise ConfigError(
-            "vehicle.source=menagerie needs a Menagerie model and the mujoco-menagerie package is not installed",
-            fix=f"set vehicle.menagerie_path to a folder holding {folder}/ (e.g. .../mujoco_menagerie/{folder})",
-        )
-    return Path(next(iter(spec.submodule_search_locations))) / folder
+def menagerie_model(cfg: VehicleConfig) -> mujoco.MjSpec:
+    """Menagerie's unmodified model: from vehicle.menagerie_path (the model folder or its parent), or through the
+    mujoco-menagerie package (which downloads it on first use)."""
+    if cfg.name not in MENAGERIE_FILES:
+        raise ConfigError(f"no Menagerie model for vehicle '{cfg.name}'", fix="use vehicle=cf2 or vehicle=x2")
+    folder, file = MENAGERIE_FILES[cfg.name]
+    if cfg.menagerie_path is None:
+        try:
+            import mujoco_menagerie
+        except ImportError:
+            raise ConfigError(
+                "vehicle.source=menagerie needs vehicle.menagerie_path or the mujoco-menagerie package",
+                fix=f"pip install mujoco-menagerie, or set vehicle.menagerie_path to a folder holding {folder}/",
+            ) from None
+        return mujoco_menagerie.get(folder).spec(Path(file).stem)
+    root = Path(cfg.menagerie_path)
+    path = next((p for p in (root / file, root / folder / file) if p.is_file()), root / folder / file)
+    if not path.is_file():
+        raise ConfigError(f"Menagerie model not found at {path}", fix="point vehicle.menagerie_path at the folder")
+    return mujoco.MjSpec.from_file(str(path))
 
 
 def _menagerie_spec(cfg: VehicleConfig) -> mujoco.MjSpec:
     """Menagerie's model adapted to fly: gear feet added, body moments widened (CF2), yaw signs fixed (X2)."""
-    if cfg.name not in MENAGERIE_FILES:
-        raise ConfigError(f"no Menagerie model for vehicle '{cfg.name}'", fix="use vehicle=cf2 or vehicle=x2")
-    root = menagerie_root(cfg)
-    path = root / MENAGERIE_FILES[cfg.name][1]
-    if not path.is_file():
-        path = root / MENAGERIE_FILES[cfg.name][0] / MENAGERIE_FILES[cfg.name][1]
-    if not path.is_file():
-        raise ConfigError(f"Menagerie model not found at {path}", fix="point vehicle.menagerie_path at the folder")
-    spec = mujoco.MjSpec.from_file(str(path))
+    spec = menagerie_model(cfg)
     body = spec.worldbody.first_body()
     half_x, half_y, depth, radius = cfg.menagerie_gear
     for k, (sx, sy) in enumerate([(1, -1), (-1, -1), (-1, 1), (1, 1)], start=1):
