@@ -95,9 +95,9 @@ def stale_descents(result) -> int:
     return sum(1 for _, mode, v in result.setpoints if mode == "failsafe" and v[2] > 0)
 
 
-@pytest.mark.parametrize("autopilot", ["ardupilot", "px4"])
-def test_node_lands_through_the_socket_with_good_touchdown_metrics(policy_dir, tmp_path, autopilot):
-    result, report = flight(policy_dir, tmp_path, sim={"autopilot": autopilot})
+def test_node_lands_through_the_socket_with_good_touchdown_metrics(policy_dir, tmp_path):
+    """As ArduPilot; the stage test below lands as PX4 (OFFBOARD after a setpoint stream)."""
+    result, report = flight(policy_dir, tmp_path, sim={"autopilot": "ardupilot"})
     assert result.outcome == "landed", result.events
     assert result.policy_ticks > 50
     assert report.setpoints_rejected == 0  # every setpoint had the velocity-only mask in LOCAL_NED
@@ -188,3 +188,27 @@ def test_endpoint_accepts_only_the_velocity_mask_and_holds_after_the_setpoint_ti
     assert any(v == pytest.approx(-0.3) for v in commanded.values())  # NED +0.3 flown as ENU -0.3
     late = [v for t, v in commanded.items() if t > stopped + config.deploy.sim.setpoint_timeout_s + 0.1]
     assert late and all(v == 0.0 for v in late)
+
+
+def test_sim_mavlink_stage_with_node_writes_results_and_logs_to_mlflow(policy_dir, tmp_path, isolated):
+    """The stage as the CLI runs it: a real run context, results on disk, metrics in the MLflow store."""
+    import mlflow
+
+    from wavelander.deploy.sim_endpoint import sim_mavlink
+    from wavelander.run_context import run_context
+
+    config = compose(["wave.tilt_bound_deg=2", "wave.heave_bound_m=0.02", *isolated])
+    config.deploy = DeployConfig(policy=str(policy_dir))
+    port = free_port()
+    config.deploy.connect, config.deploy.sim.connect = f"udpin:127.0.0.1:{port}", f"udpout:127.0.0.1:{port}"
+    config.deploy.sim.init_height_m = 0.8
+    with run_context(config, "sim-mavlink") as ctx:
+        sim_mavlink(config, ctx, with_node=True, autopilot="px4")
+    flight = json.loads((ctx.run_dir / "flight.json").read_text())
+    endpoint = json.loads((ctx.run_dir / "endpoint.json").read_text())
+    assert flight["outcome"] == "landed" and flight["stale_descents"] == 0
+    assert endpoint["touchdown"]["success"] and endpoint["setpoints_rejected"] == 0
+    mlflow.set_tracking_uri(f"sqlite:///{tmp_path}/mlflow.db")
+    run = mlflow.get_run(ctx.mlflow_run_id)
+    assert run.data.metrics["td_theta_td"] == pytest.approx(endpoint["touchdown"]["theta_td"])
+    assert run.data.metrics["policy_ticks"] > 50
