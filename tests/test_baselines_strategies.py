@@ -13,6 +13,7 @@ from wavelander.evaluation.baselines import (
     PadFuture,
     Predictive,
     WaitCalm,
+    add_oracle_fraction,
     first_calm_window,
     plan_touchdown,
     predict_tilt,
@@ -181,3 +182,15 @@ def test_predictive_and_wait_calm_land_more_often_level_than_constant(config, pa
 def test_oracle_needs_the_pad_future_hook(config) -> None:
     with pytest.raises(TypeError, match="PadFuture"):
         Oracle(config, 1, None)
+
+
+def test_success_is_reported_as_a_fraction_of_the_oracles_in_the_same_cell() -> None:
+    cells = [
+        {"vehicle": "cf2", "wave": "30deg", "strategy": "oracle", "success_rate": 0.8},
+        {"vehicle": "cf2", "wave": "30deg", "strategy": "constant", "success_rate": 0.2},
+        {"vehicle": "cf2", "wave": "60deg", "strategy": "constant", "success_rate": 0.1},
+        {"vehicle": "x2", "wave": "30deg", "strategy": "oracle", "success_rate": 0.0},
+        {"vehicle": "x2", "wave": "30deg", "strategy": "constant", "success_rate": 0.0},
+    ]
+    fractions = [c["of_oracle"] for c in add_oracle_fraction(cells)]
+    assert fractions == [1.0, pytest.approx(0.25), None, None, None]

@@ -299,3 +299,14 @@ class Oracle(Strategy):
             _, speed = dive_reference(now + c.response_tau_s, target_time, target_height, hold, c.dive_speed)
             out[j] = speed + c.track_gain * (height - z)
         return np.clip(out, -limit, limit)
+
+
+def add_oracle_fraction(cells: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Give every summary cell 'of_oracle': its success rate as a fraction of the oracle's in the same (vehicle,
+    wave) cell, i.e. how close to the limit of this interface the strategy is (None without an oracle cell or when
+    the oracle never succeeded there)."""
+    oracle = {(c["vehicle"], c["wave"]): c["success_rate"] for c in cells if c["strategy"] == "oracle"}
+    for cell in cells:
+        rate = oracle.get((cell["vehicle"], cell["wave"]))
+        cell["of_oracle"] = cell["success_rate"] / rate if rate else None
+    return cells
