@@ -143,7 +143,7 @@ class Predictive(Strategy):
             samples = self.history[row, -min(self.count[row], self.keep_samples) :]
             lead = descent_time(max(obs[j, 0], 0.0), c.final_speed, c.response_tau_s)
             window = first_calm_window(predict_tilt(samples, self.dt, c), self.dt, c.calm_tilt, c.min_window_s, lead)
-            if window is not None:
+            if window is not None:  # otherwise the last plan stands: a prediction that flickers must not stall it
                 arrive = window[0] + min(0.5 * (window[1] - window[0]), 0.5)
                 self.go_at[row] = self.count[row] + round((arrive - lead) / self.dt)
         self.committed[rows] |= (self.go_at[rows] >= 0) & (self.count[rows] >= self.go_at[rows])
