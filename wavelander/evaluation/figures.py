@@ -90,7 +90,7 @@ def cdf(rows: Sequence[Mapping[str, Any]], waves: Sequence[str], threshold: floa
         axis.axvline(threshold, color="grey", linewidth=0.8)
         axis.set_title(f"max roll/pitch {wave}")
         axis.set_xlabel("theta_td (rad)")
-        axis.set_xlim(0, 0.6)
+        axis.set_xlim(0, max([0.6, *(1.02 * r["theta_td"] for r in rows if r["landed"])]))
         axis.grid(alpha=0.3)
     axes[0][0].set_ylabel("fraction of episodes")
     axes[0][-1].legend(fontsize=7)
