@@ -1,0 +1,68 @@
+"""A sweep end to end with tiny budgets: parent and child runs, the summary, a failed cell, resume, joblib."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from mlflow.tracking import MlflowClient
+from typer.testing import CliRunner
+
+from cli.main import app
+
+TINY = [
+    "ppo.num_envs=32",
+    "ppo.max_iterations=2",
+    "ppo.num_steps_per_env=16",
+    "ppo.num_mini_batches=2",
+    "ppo.validation_episodes=8",
+    "ablation.waves=[30deg]",
+]
+
+
+def _sweep(tmp_path: Path, *extra: str) -> tuple[int, str]:
+    arguments = ["ablate", "ppo.activation=elu,nope", *TINY, f"output_dir={tmp_path}", "--seeds", "2", *extra]
+    result = CliRunner().invoke(app, arguments)
+    return result.exit_code, result.output
+
+
+def _train_runs(sweep: Path, slug_start: str) -> int:
+    cell = next(p for p in (sweep / "cells").iterdir() if p.name.startswith(slug_start))
+    return len(list((cell / "train").iterdir())) if (cell / "train").exists() else 0
+
+
+def test_sweep_runs_cells_in_parallel_survives_a_failed_cell_and_resumes(tmp_path: Path, monkeypatch) -> None:
+    monkeypatch.delenv("MLFLOW_TRACKING_URI", raising=False)
+    code, output = _sweep(tmp_path, "--launcher", "joblib", "--n-jobs", "2")
+    assert code == 0, output
+    sweep = next((tmp_path / "ablate").iterdir())
+    rows = json.loads((sweep / "ablation.json").read_text())
+    assert [r["status"] for r in rows] == ["FINISHED", "FAILED"]
+    assert 0.0 <= rows[0]["cf2/30deg success"] <= 1.0
+    assert "ppo.activation=elu" in (sweep / "ablation.md").read_text()
+    assert (sweep / "ablation.csv").exists() and (sweep / "ablation.png").exists()
+
+    client = MlflowClient(tracking_uri=f"sqlite:///{tmp_path}/mlflow.db")
+    runs = client.search_runs(client.get_experiment_by_name("wavelander").experiment_id)
+    by_id = {r.info.run_id: r for r in runs}
+    parents = [r for r in runs if r.data.tags["stage"] == "ablate"]
+    cells = [r for r in runs if r.data.tags["stage"] == "ablate-cell"]
+    assert len(parents) == 1 and len(cells) == 2
+    assert all(r.data.tags["mlflow.parentRunId"] == parents[0].info.run_id for r in cells)
+    assert {r.data.tags["cell.ppo.activation"] for r in cells} == {"elu", "nope"}
+    children = [r for r in runs if r.data.tags["stage"] in ("train", "evaluate")]
+    assert children and all(
+        by_id[r.data.tags["mlflow.parentRunId"]].data.tags["stage"] == "ablate-cell" for r in children
+    )
+    assert all(r.info.status == "FINISHED" for r in children if r.data.tags["stage"] == "evaluate")
+
+    code, output = _sweep(tmp_path)
+    assert code == 0, output
+    assert "finished before: skipped" in output
+    assert _train_runs(sweep, "ppo.activation=elu") == 1
+
+    (next(p for p in (sweep / "cells").iterdir() if p.name.startswith("ppo.activation=elu")) / "result.json").unlink()
+    code, output = _sweep(tmp_path)
+    assert code == 0, output
+    assert _train_runs(sweep, "ppo.activation=elu") == 2
+    assert [r["status"] for r in json.loads((sweep / "ablation.json").read_text())] == ["FINISHED", "FAILED"]
