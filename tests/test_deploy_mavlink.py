@@ -95,9 +95,9 @@ def stale_descents(result) -> int:
     return sum(1 for _, mode, v in result.setpoints if mode == "failsafe" and v[2] > 0)
 
 
-def test_node_lands_through_the_socket_with_good_touchdown_metrics(policy_dir, tmp_path):
-    """As ArduPilot; the stage test below lands as PX4 (OFFBOARD after a setpoint stream)."""
-    result, report = flight(policy_dir, tmp_path, sim={"autopilot": "ardupilot"})
+@pytest.mark.parametrize("autopilot", ["ardupilot", "px4"])
+def test_node_lands_through_the_socket_with_good_touchdown_metrics(policy_dir, tmp_path, autopilot):
+    result, report = flight(policy_dir, tmp_path, sim={"autopilot": autopilot})
     assert result.outcome == "landed", result.events
     assert result.policy_ticks > 50
     assert report.setpoints_rejected == 0  # every setpoint had the velocity-only mask in LOCAL_NED
@@ -190,6 +190,7 @@ def test_endpoint_accepts_only_the_velocity_mask_and_holds_after_the_setpoint_ti
     assert late and all(v == 0.0 for v in late)
 
 
+@pytest.mark.slow
 def test_sim_mavlink_stage_with_node_writes_results_and_logs_to_mlflow(policy_dir, tmp_path, isolated):
     """The stage as the CLI runs it: a real run context, results on disk, metrics in the MLflow store."""
     import mlflow
