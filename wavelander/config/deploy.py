@@ -122,6 +122,13 @@ class DeployConfig:
     """P_body->cam: camera centre in the body frame (FLU), metres."""
     camera_rotation: list[float] = field(default_factory=lambda: [0.0, -1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, -1.0])
     """R_body_cam row-major (camera x right, y down, z optical); default: looking down, image top to the nose."""
+    camera: str | None = None
+    """Onboard camera for `fly`: a V4L2 device (/dev/video0) or a video file, read in the node's process;
+    None: the tag estimate arrives as LANDING_TARGET on the MAVLink link."""
+    camera_size: list[int] = field(default_factory=lambda: [640, 480])
+    """Width and height the camera frames are scaled to, in pixels (the intrinsics refer to this size)."""
+    camera_intrinsics: list[float] | None = None
+    """Calibrated pinhole intrinsics [fx, fy, cx, cy] in pixels at camera_size; needed with camera."""
     tags: list[PadTag] = field(default_factory=default_tags)
     """The tags on the pad; the estimate comes from the one seen largest in the image."""
     heartbeat_timeout_s: float = bounded(5.0, gt=0.0)
@@ -143,6 +150,8 @@ class DeployConfig:
             return ["camera_position_m", "camera_rotation"], "need 3 and 9 numbers"
         if self.gear_offset_m is not None and len(self.gear_offset_m) != 3:
             return ["gear_offset_m"], "need 3 numbers"
+        if len(self.camera_size) != 2 or (self.camera_intrinsics is not None and len(self.camera_intrinsics) != 4):
+            return ["camera_size", "camera_intrinsics"], "need [width, height] and [fx, fy, cx, cy]"
         if not self.tags or any(t.size_m <= 0 or not 0 <= t.id <= 3 for t in self.tags):
             return ["tags"], "need at least one tag, each with an id in 0-3 and a positive size_m"
         return None

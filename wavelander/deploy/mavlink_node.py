@@ -525,15 +525,25 @@ def write_flight(result: FlightResult, ctx: Any) -> dict:
 
 def fly(config: RootConfig, ctx: Any, **options: Any) -> None:
     """Stage `fly`: land with the exported policy over the MAVLink link of config.deploy (options override it:
-    connect, policy, autopilot, arm, failsafe)."""
+    connect, policy, autopilot, arm, failsafe, camera). With deploy.camera set, the tag comes from that camera in
+    this process instead of LANDING_TARGET."""
     for key, value in options.items():
         if value is not None:
             setattr(config.deploy, key, value)
     node = build_node(config, ctx.console.print)
+    camera = None
+    if config.deploy.camera is not None:
+        from wavelander.deploy.camera import CameraTagSource
+
+        camera = CameraTagSource(config.deploy)
+        camera.feed(node.tel)
     try:
         result = node.fly()
     finally:
         node.link.close()
+        if camera is not None:
+            camera.stop.set()
+            ctx.console.print(f"camera: tag found in {camera.detections} of {camera.frames} frames")
     summary = write_flight(result, ctx)
     if result.outcome in ("mode_refused", "arming_refused"):
         raise WavelanderError(f"no landing: {result.events[-1]}", fix="check the autopilot's mode and arming checks")
