@@ -19,8 +19,6 @@ GEAR = np.array([0.0, 0.0, -0.05])
 class DescendPolicy:
     """Always asks to descend at 0.4 m/s: any descent that reaches a setpoint came from here."""
 
-    control_dt = DT
-
     def __init__(self) -> None:
         self.resets = 0
 
@@ -275,3 +273,27 @@ def test_pilot_switching_out_of_guided_stops_the_node():
     assert result.outcome == "mode_changed"
     assert "left the offboard mode" in result.events[-1]
     assert len(link.sent) == sent_at_switch[0]  # not one setpoint after the switch
+
+
+def test_tilt_rate_seen_by_the_policy_is_smooth_with_30_hz_tags_and_50_hz_control():
+    """A pad rolling at 0.5 rad/s, measured at 30 Hz, ticked at 50 Hz: the backward-difference tilt rate must not
+    alternate between 0 (no new tag) and 5/3 of the truth (a 33 ms change over a 20 ms period)."""
+    seen = []
+
+    class Recording(DescendPolicy):
+        def act(self, obs: np.ndarray) -> np.ndarray:
+            seen.append(obs[0].copy())
+            return np.array([0.0])
+
+    commander = Commander(DeployConfig(), Recording(), VehicleConfig(), GEAR, DT, 0.05, 0.1, 0.0)
+    period = 1 / 30
+    tel = telemetry_over_pad(0.0)
+    for k in range(100):
+        now = k * DT
+        stamp = np.floor(now / period) * period
+        tel.last_message = tel.heartbeat_time = tel.position_time = tel.attitude_time = now
+        tel.tag_time, tel.tag_stamp = stamp, stamp
+        tel.tag_rotation = quat_to_mat(np.asarray(quat_from_roll_pitch(np.float64(0.1 + 0.5 * stamp), np.float64(0))))
+        commander.tick(tel, now)
+    rates = np.array(seen)[-40:, 3]
+    assert rates == pytest.approx(np.full(40, 0.5), abs=0.1)

@@ -89,15 +89,22 @@ class PadState:
 
 
 class PadFilter:
-    """First-order low-pass on h, roll, pitch and e_xy, with filtered backward differences for their rates."""
+    """First-order low-pass on z = [h, roll, pitch, e_x, e_y], with filtered backward differences for the rates.
+
+    Measurements (30 Hz) and control ticks (50 Hz) are not aligned: `predict` extrapolates the filtered state by
+    its rates to the tick, so that the policy's tilt rate (a backward difference over the control period) sees a
+    smooth tilt rather than one that stands still on some ticks and jumps on others.
+    """
 
     def __init__(self, alpha: float, nominal_period_s: float) -> None:
         self.alpha = alpha
         self.nominal_period_s = nominal_period_s
         self.state: PadState | None = None
         self.count = 0
-        self._raw: tuple[float, float, np.ndarray] | None = None
-        self._angles = np.zeros(2)
+        self._t = 0.0
+        self._raw = np.zeros(5)
+        self._value = np.zeros(5)
+        self._rate = np.zeros(5)
 
     @property
     def lag_s(self) -> tuple[float, float]:
@@ -107,35 +114,36 @@ class PadFilter:
 
     def reset(self) -> None:
         """Forget the history (after a gap: rates across it would be meaningless)."""
-        self.state, self.count, self._raw = None, 0, None
+        self.state, self.count = None, 0
 
     def update(self, t: float, geometry: PadGeometry) -> PadState:
         """Fold in one measurement taken at time t; a repeated or older time is ignored."""
         roll, pitch = roll_pitch_from_quat(np.asarray(geometry.pad_quat))
-        angles = np.array([float(roll), float(pitch)])
-        if self.state is None or self._raw is None:
-            self._angles = angles
-            self.state = PadState(t, geometry.h, 0.0, _level(angles), geometry.lateral_error.copy(), np.zeros(2))
-            self._raw = (t, geometry.h, geometry.lateral_error.copy())
-            self.count = 1
+        z = np.array([geometry.h, float(roll), float(pitch), *geometry.lateral_error])
+        if self.state is None:
+            self._value, self._rate = z, np.zeros(5)
+        elif t > self._t:
+            a = self.alpha
+            self._value = self._value + a * (z - self._value)
+            self._rate = self._rate + a * ((z - self._raw) / (t - self._t) - self._rate)
+        else:
             return self.state
-        t0, h0, e0 = self._raw
-        if t <= t0:
-            return self.state
-        dt = t - t0
-        a, s = self.alpha, self.state
-        self._angles = self._angles + a * (angles - self._angles)
-        self.state = PadState(
-            t=t,
-            h=s.h + a * (geometry.h - s.h),
-            hdot=s.hdot + a * ((geometry.h - h0) / dt - s.hdot),
-            pad_quat=_level(self._angles),
-            lateral_error=s.lateral_error + a * (geometry.lateral_error - s.lateral_error),
-            lateral_rate=s.lateral_rate + a * ((geometry.lateral_error - e0) / dt - s.lateral_rate),
-        )
-        self._raw = (t, geometry.h, geometry.lateral_error.copy())
+        self._t, self._raw = t, z
         self.count += 1
+        self.state = self.predict(0.0)
         return self.state
+
+    def predict(self, age: float) -> PadState:
+        """The filtered state extrapolated by its rates to `age` seconds after the last measurement."""
+        value = self._value + self._rate * age
+        return PadState(
+            t=self._t + age,
+            h=float(value[0]),
+            hdot=float(self._rate[0]),
+            pad_quat=_level(value[1:3]),
+            lateral_error=value[3:5].copy(),
+            lateral_rate=self._rate[3:5].copy(),
+        )
 
 
 def _level(angles: np.ndarray) -> np.ndarray:

@@ -2,7 +2,8 @@
 
 Inputs: LOCAL_POSITION_NED and ATTITUDE from the autopilot, and the tag estimate as LANDING_TARGET (frame
 BODY_FRD: x, y, z the pad reference point relative to the body origin, q the pad's orientation in the body frame;
-MAVLink 2 fields), published by a camera process (`wavelander.deploy.perception`) or by `wavelander sim-mavlink`.
+MAVLink 2 fields; `encode_landing_target`), published by another component or by `wavelander sim-mavlink`, or
+written straight into the telemetry by the onboard camera (`wavelander.deploy.camera`).
 Output: SET_POSITION_TARGET_LOCAL_NED at the control rate with the velocity-only type mask: the lateral SE(2) PID
 on the pad error and the policy's vertical velocity, converted from ENU to NED here and nowhere else.
 
@@ -55,8 +56,6 @@ COMPANION_COMPONENT = 191
 
 class Policy(Protocol):
     """What the node needs of an exported policy (wavelander.policy.ExportedPolicy)."""
-
-    control_dt: float
 
     def reset(self, n: int) -> None: ...
 
@@ -210,9 +209,9 @@ class Commander:
             self.used_stamp = tel.tag_stamp
             geometry = pad_geometry(tel.tag_position, tel.tag_rotation, tel.rotation, self.gear_offset)
             self.filter.update(tel.tag_stamp, geometry)
-        state = self.filter.state
-        if state is None or self.filter.count < self.cfg.warmup_measurements:
+        if self.filter.state is None or self.filter.count < self.cfg.warmup_measurements:
             return Decision(np.zeros(3), "wait", "tag filter warming up")
+        state = self.filter.predict(min(now - tel.tag_time, self.cfg.tag_timeout_s))
         h, hdot = np.array([state.h]), np.array([state.hdot])
         pad_quat = state.pad_quat[None]
         if self.previous_tilt is None:
