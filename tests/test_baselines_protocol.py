@@ -73,3 +73,19 @@ def test_replay_preset_runs_from_a_synthetic_record(tmp_path: Path) -> None:
     path = tmp_path / "deck.csv"
     np.savetxt(path, np.column_stack([t, roll, pitch]), delimiter=",", header="time,roll,pitch", comments="")
     assert_oracle_bounds(successes(tmp_path, ["eval.waves=[replay]", f"wave.replay.path={path}"]))
+
+
+@pytest.mark.slow
+def test_baseline_results_do_not_depend_on_batch_size_or_compaction(tmp_path: Path) -> None:
+    from wavelander.evaluation.stage import cell_configs, run_grid
+
+    def rows(extra: list[str]) -> list[tuple]:
+        overrides = ["eval.seeds=3", "eval.strategies=[wait_calm,predictive,oracle]", "eval.vehicles=[cf2]"]
+        overrides += ["eval.waves=[40deg]", *extra]
+        config = compose(overrides)
+        out = tmp_path / str(len(extra))
+        out.mkdir()
+        found, _, _ = run_grid(config, *cell_configs(config, overrides), out)
+        return [(r["strategy"], r["seed"], r["success"], round(r["theta_td"], 9)) for r in found]
+
+    assert rows([]) == rows(["eval.batch_size=2", "eval.compact_fraction=0.9", "eval.threads=1"])
