@@ -487,9 +487,15 @@ def build_commander(config: RootConfig, log: Callable[[str], None] = print) -> C
         )
     e = config.eval
     commander = Commander(
-        cfg, policy, config.vehicle, gear_offset(config), config.control_dt,
-        e.align_radius_m, e.align_speed_mps, e.align_hold_s,
-    )  # fmt: skip
+        cfg,
+        policy,
+        config.vehicle,
+        gear_offset(config),
+        config.control_dt,
+        e.align_radius_m,
+        e.align_speed_mps,
+        e.align_hold_s,
+    )
     smooth, rates = commander.filter.lag_s
     log(
         f"tag filter lag at {cfg.tag_period_s * 1000:.0f} ms per measurement: {smooth * 1000:.0f} ms on h and tilt, "
@@ -522,10 +528,27 @@ def write_flight(result: FlightResult, ctx: Any) -> dict:
     return summary
 
 
-def fly(config: RootConfig, ctx: Any, **options: Any) -> None:
-    """Stage `fly`: land with the exported policy over the MAVLink link of config.deploy (options override it:
-    connect, policy, autopilot, arm, failsafe, camera). With deploy.camera set, the tag comes from that camera in
+def fly(
+    config: RootConfig,
+    ctx: Any,
+    connect: str | None = None,
+    policy: str | None = None,
+    autopilot: str | None = None,
+    arm: bool | None = None,
+    failsafe: str | None = None,
+    camera: str | None = None,
+) -> None:
+    """Stage `fly`: land with the exported policy over the MAVLink link of config.deploy; each option given (not
+    None) overrides the config field of the same name. With deploy.camera set, the tag comes from that camera in
     this process instead of LANDING_TARGET."""
+    options = {
+        "connect": connect,
+        "policy": policy,
+        "autopilot": autopilot,
+        "arm": arm,
+        "failsafe": failsafe,
+        "camera": camera,
+    }
     for key, value in options.items():
         if value is not None:
             setattr(config.deploy, key, value)

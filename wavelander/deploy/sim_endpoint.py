@@ -300,9 +300,26 @@ def write_report(report: EndpointReport, ctx: Any) -> dict:
     return summary
 
 
-def sim_mavlink(config: RootConfig, ctx: Any, with_node: bool = False, **options: Any) -> None:
-    """Stage `sim-mavlink`: serve our MuJoCo vehicle over MAVLink (options override config.deploy.sim: connect,
-    autopilot, latency_s, loss). with_node also runs `fly` against it in this process, over loopback UDP."""
+def sim_mavlink(
+    config: RootConfig,
+    ctx: Any,
+    with_node: bool = False,
+    connect: str | None = None,
+    autopilot: str | None = None,
+    latency_s: float | None = None,
+    loss: float | None = None,
+    perception: str | None = None,
+) -> None:
+    """Stage `sim-mavlink`: serve our MuJoCo vehicle over MAVLink; each option given (not None) overrides the
+    field of config.deploy.sim of the same name. with_node also runs `fly` against it in this process, over
+    loopback UDP (the node's deploy.connect must be the udpin side of deploy.sim.connect)."""
+    options = {
+        "connect": connect,
+        "autopilot": autopilot,
+        "latency_s": latency_s,
+        "loss": loss,
+        "perception": perception,
+    }
     for key, value in options.items():
         if value is not None:
             setattr(config.deploy.sim, key, value)
