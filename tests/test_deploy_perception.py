@@ -194,6 +194,27 @@ def test_eval_perception_flies_the_same_seed_on_state_and_on_rendered_tags(tmp_p
     assert abs(float(state["time_to_touchdown"]) - float(apriltag["time_to_touchdown"])) < 0.5
 
 
+def mavlink_flight(folder: str) -> dict:
+    """Node against sim-mavlink over loopback, the endpoint publishing the tag from rendered frames (child)."""
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).parent))
+    from test_deploy_mavlink import flight
+
+    result, report = flight(Path(folder) / "exported", Path(folder), sim={"perception": "apriltag"})
+    return {"outcome": result.outcome, "failsafe_ticks": result.failsafe_ticks, "touchdown": report.touchdown}
+
+
+@pytest.mark.slow
+def test_mavlink_in_the_loop_lands_on_tags_from_rendered_frames(tmp_path):
+    pytest.importorskip("pupil_apriltags")
+    pytest.importorskip("pymavlink")
+    save_descending_policy(tmp_path / "exported")
+    summary = run_child("mavlink", str(tmp_path))
+    assert summary["outcome"] == "landed" and summary["failsafe_ticks"] == 0, summary
+    assert summary["touchdown"]["success"]
+
+
 def test_render_stage_lands_through_rendered_frames_and_writes_an_mp4(tmp_path):
     pytest.importorskip("pupil_apriltags")
     imageio_ffmpeg = pytest.importorskip("imageio_ffmpeg")
@@ -215,5 +236,10 @@ if __name__ == "__main__":
     if not gl_available():
         print(f"MUJOCO_GL={os.environ.get('MUJOCO_GL')}: no context")
         sys.exit(77)
-    modes = {"errors": rendered_errors, "render": rendered_flight, "compare": compared_flights}
+    modes = {
+        "errors": rendered_errors,
+        "render": rendered_flight,
+        "compare": compared_flights,
+        "mavlink": mavlink_flight,
+    }
     print(json.dumps(modes[sys.argv[1]](*sys.argv[2:])))
