@@ -134,3 +134,11 @@ def test_results_do_not_depend_on_batch_size_compaction_or_threads(tmp_path: Pat
     assert any(r["landed"] for r in results[0] if r["strategy"] == "wavelander")
     for other in results[1:]:
         assert all(_same(a, b) for a, b in zip(results[0], other, strict=True))
+
+
+def test_constant_descent_lands_on_a_laterally_drifting_pad() -> None:
+    drift = np.array([[0.1, -0.05]] * 3)
+    rows, config = _run(["wave=30deg"], seeds=3, pad_velocity=drift)
+    for row in rows:
+        assert row["landed"] and row["contact"] == "gear"
+        assert row["lateral_offset"] < config.eval.align_radius_m
