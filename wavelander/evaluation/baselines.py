@@ -6,8 +6,8 @@
   multisine, at the sums and differences of the pad's frequencies, and a multisine obeys a linear recurrence),
   extrapolated to find the next calm window; the final descent is timed to arrive inside it.
 - `oracle`: not deployable; it reads the pad's future motion (PadFuture) and plans the reachable touchdown instant
-  with the lowest tilt under the same +-command limit, re-planning as it goes. It bounds what any vertical
-  strategy on this interface could achieve.
+  with the lowest tilt for a hold-then-dive path under the same +-command limit, re-planning until the dive starts.
+  It bounds what a vertical strategy on this interface can achieve (and measures how close the others come).
 
 The predictor and the planner are pure functions of arrays; the strategy classes only keep per-row state.
 """
@@ -20,10 +20,11 @@ from typing import Any
 import numpy as np
 
 from wavelander.config import RootConfig
+from wavelander.config.baselines import PredictiveConfig, WaitCalmConfig
 from wavelander.evaluation.strategies import Strategy, register
 
 
-def wait_calm_command(obs: np.ndarray, cfg: Any, limit: float) -> np.ndarray:
+def wait_calm_command(obs: np.ndarray, cfg: WaitCalmConfig, limit: float) -> np.ndarray:
     """v_ref_z [m] from observations [m, 4]: descend while calm or high, hold (or climb) near a tilted pad."""
     h, tilt, rate = obs[:, 0], obs[:, 2], obs[:, 3]
     calm = (tilt <= cfg.tilt_max) & (np.abs(rate) <= cfg.tilt_rate_max)
@@ -67,7 +68,7 @@ def extrapolate(y: np.ndarray, coef: np.ndarray, steps: int) -> np.ndarray:
     return series[order:]
 
 
-def predict_tilt(history: np.ndarray, dt: float, cfg: Any) -> np.ndarray:
+def predict_tilt(history: np.ndarray, dt: float, cfg: PredictiveConfig) -> np.ndarray:
     """Predicted tilt [H] at dt, 2 dt, ..., horizon_s after the last sample of the tilt history [N] (spacing dt).
 
     tilt^2 = roll^2 + pitch^2 is a multisine when roll and pitch are (at the sums and differences of their
@@ -83,7 +84,9 @@ def predict_tilt(history: np.ndarray, dt: float, cfg: Any) -> np.ndarray:
     return np.sqrt(np.maximum(np.interp(t, step * np.arange(steps + 1), np.r_[coarse[-1], ahead]), 0.0))
 
 
-def first_calm_window(tilt: np.ndarray, dt: float, calm_tilt: float, min_window_s: float, earliest_s: float = 0.0):
+def first_calm_window(
+    tilt: np.ndarray, dt: float, calm_tilt: float, min_window_s: float, earliest_s: float = 0.0
+) -> tuple[float, float] | None:
     """(start, end) in seconds from now of the first run of samples tilt[j] (at (j + 1) dt) <= calm_tilt lasting at
     least min_window_s and ending after earliest_s (its start clipped to earliest_s); None if there is none."""
     calm = np.concatenate([[False], tilt <= calm_tilt, [False]])
@@ -273,11 +276,11 @@ class Oracle(Strategy):
         horizon = round(c.horizon_s / self.dt)
         out = np.zeros(len(rows))
         for j, row in enumerate(rows):
-            tilt, heave = self._series(row, now, horizon)
-            z = heave[0] + float(obs[j, 0])
+            z = self._series(row, now, 0)[1][0] + float(obs[j, 0])
             target_time, target_height, hold, dive_start = self.plan[row]
             committed = now + c.response_tau_s >= dive_start and now <= target_time + c.slack_s + c.response_tau_s
             if not committed and now >= self.next_plan[row]:
+                tilt, heave = self._series(row, now, horizon)
                 plan = plan_touchdown(
                     tilt,
                     heave,
