@@ -9,7 +9,14 @@ import pytest
 from test_eval_fixtures import write_policy
 
 from wavelander.config import compose
-from wavelander.evaluation.protocol import EpisodeSpec, Trace, initial_conditions, simulate, wave_track
+from wavelander.evaluation.protocol import (
+    EpisodeSpec,
+    Trace,
+    initial_conditions,
+    observation_noise,
+    simulate,
+    wave_track,
+)
 from wavelander.evaluation.stage import cell_configs, run_grid
 from wavelander.evaluation.strategies import STRATEGIES, Strategy
 from wavelander.sim.vehicle import load_vehicle
@@ -142,3 +149,17 @@ def test_constant_descent_lands_on_a_laterally_drifting_pad() -> None:
     for row in rows:
         assert row["landed"] and row["contact"] == "gear"
         assert row["lateral_offset"] < config.eval.align_radius_m
+
+
+def test_observation_noise_is_off_by_default_and_paired_per_seed_when_on() -> None:
+    assert not observation_noise(compose([]), 0, 10).any()
+    config = compose(["eval.obs_noise=true", "seed=2"])
+    first, again, other = (
+        observation_noise(config, 0, 50),
+        observation_noise(config, 0, 50),
+        observation_noise(config, 1, 50),
+    )
+    np.testing.assert_array_equal(first, again)
+    assert not np.array_equal(first, other)
+    assert first[:, 0].std() == pytest.approx(config.env.obs_noise_height, rel=0.5)
+    assert first[:, 2].std() == pytest.approx(config.env.obs_noise_attitude, rel=0.5)
