@@ -142,10 +142,8 @@ def rendered_flight(folder: str) -> dict:
     from wavelander.config.deploy import DeployConfig
     from wavelander.deploy.render import render
 
-    config = compose(["wave.tilt_bound_deg=2", "wave.heave_bound_m=0.02"])
+    config = compose(["wave.tilt_bound_deg=2", "wave.heave_bound_m=0.02", "eval.init_height_max=1.0"])
     config.deploy = DeployConfig(policy=str(Path(folder) / "exported"))
-    config.deploy.sim.duration_s = 15.0
-    config.deploy.sim.init_height_m = 0.7
     ctx = SimpleNamespace(
         run_dir=Path(folder),
         console=Console(stderr=True),

@@ -175,8 +175,9 @@ def render(
     width: int = 320,
     height: int = 240,
 ) -> None:
-    """Stage `render`: fly the first K episodes (wave seeds 0..K-1) with the exported policy in-process and write
-    render.mp4 (chase camera | onboard camera) plus render.json, both logged to MLflow.
+    """Stage `render`: fly the first K episodes of the evaluation (seed i: its pad motion and initial state) with
+    the exported policy in-process and write render.mp4 (chase camera | onboard camera) plus render.json, both
+    logged to MLflow.
 
     perception='state' feeds the node the simulator's tag pose; 'apriltag' feeds it the detector's estimate from
     the rendered onboard frames, closing the loop through images.
@@ -185,10 +186,11 @@ def render(
     from wavelander.deploy.mavlink_node import build_commander
     from wavelander.deploy.plant import CascadePlant
     from wavelander.deploy.sim_endpoint import RenderedTag
+    from wavelander.evaluation.protocol import initial_conditions
 
     if perception not in PERCEPTIONS:
         raise WavelanderError(f"unknown perception '{perception}'", fix=f"use one of {', '.join(PERCEPTIONS)}")
-    cfg, sim = config.deploy, config.deploy.sim
+    cfg = config.deploy
     scene = RenderScene(config, width, height)
     commander = build_commander(config, ctx.console.print)
     video_path = ctx.run_dir / "render.mp4"
@@ -202,8 +204,8 @@ def render(
 
     rows = []
     try:
-        for episode in range(episodes):
-            plant = CascadePlant(config, sim.init_height_m, tuple(sim.init_offset_m), episode, sim.duration_s)
+        for episode, (h0, x0, y0) in enumerate(initial_conditions(config, episodes)):
+            plant = CascadePlant(config, h0, (x0, y0), episode, config.eval.time_limit_s)
             per_frame = max(1, round(1.0 / fps / plant.dt))
 
             def frame(plant: CascadePlant, step: int, per_frame: int = per_frame) -> None:
@@ -212,7 +214,7 @@ def render(
                     video.add(np.hstack([scene.render("chase"), scene.render("onboard")]))
 
             commander.reset()
-            result = fly_in_process(plant, commander, cfg.tag_period_s, sim.duration_s, measure, frame)
+            result = fly_in_process(plant, commander, cfg.tag_period_s, config.eval.time_limit_s, measure, frame)
             errors = np.asarray(result.tag_errors)
             rows.append(
                 {
