@@ -213,11 +213,11 @@ def plan_touchdown(
 
 
 def dive_reference(
-    t: float, target_time: float, target_height: float, hold: float, speed: float
-) -> tuple[float, float]:
-    """Reference height and vertical speed at time t of the hold-then-dive path to (target_time, target_height)."""
+    t: float, target_time: np.ndarray, target_height: np.ndarray, hold: np.ndarray, speed: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Reference heights and vertical speeds at time t of hold-then-dive paths to (target_time, target_height)."""
     diving = target_height + speed * (target_time - t)
-    return (diving, -speed) if diving < hold else (hold, 0.0)
+    return np.minimum(diving, hold), np.where(diving < hold, -speed, 0.0)
 
 
 @dataclass
@@ -273,34 +273,30 @@ class Oracle(Strategy):
 
     def command(self, rows: np.ndarray, obs: np.ndarray) -> np.ndarray:
         c, now, limit = self.cfg, self.future.time, self.config.env.action_clip
-        horizon = round(c.horizon_s / self.dt)
-        out = np.zeros(len(rows))
-        for j, row in enumerate(rows):
-            z = self._series(row, now, 0)[1][0] + float(obs[j, 0])
-            target_time, target_height, hold, dive_start = self.plan[row]
-            committed = now + c.response_tau_s >= dive_start and now <= target_time + c.slack_s + c.response_tau_s
-            if not committed and now >= self.next_plan[row]:
-                tilt, heave = self._series(row, now, horizon)
-                plan = plan_touchdown(
-                    tilt,
-                    heave,
-                    self.dt,
-                    float(obs[j, 0]),
-                    c.dive_speed,
-                    c.response_tau_s,
-                    round(c.slack_s / self.dt),
-                    c.tie_tol,
-                )
-                self.next_plan[row] = now + c.replan_s
-                self.plan[row] = (now + plan.index * self.dt, plan.target_height, z, now + plan.dive_start)
-                if plan.index < 0:
-                    self.plan[row] = np.nan
-            target_time, target_height, hold, _ = self.plan[row]
-            if np.isnan(target_time):
-                continue
-            height, _ = dive_reference(now, target_time, target_height, hold, c.dive_speed)
-            _, speed = dive_reference(now + c.response_tau_s, target_time, target_height, hold, c.dive_speed)
-            out[j] = speed + c.track_gain * (height - z)
+        pose = self.future.pose[rows]
+        z = pose[:, min(round(now / self.future.dt), pose.shape[1] - 1), 0] + obs[:, 0]
+        target_time, _, _, dive_start = self.plan[rows].T
+        committed = (now + c.response_tau_s >= dive_start) & (now <= target_time + c.slack_s + c.response_tau_s)
+        for j in np.flatnonzero(~committed & (now >= self.next_plan[rows])):
+            row = rows[j]
+            tilt, heave = self._series(row, now, round(c.horizon_s / self.dt))
+            plan = plan_touchdown(
+                tilt,
+                heave,
+                self.dt,
+                float(obs[j, 0]),
+                c.dive_speed,
+                c.response_tau_s,
+                round(c.slack_s / self.dt),
+                c.tie_tol,
+            )
+            self.next_plan[row] = now + c.replan_s
+            found = (now + plan.index * self.dt, plan.target_height, z[j], now + plan.dive_start)
+            self.plan[row] = found if plan.index > 0 else np.nan
+        target_time, target_height, hold, _ = self.plan[rows].T
+        height, _ = dive_reference(now, target_time, target_height, hold, c.dive_speed)
+        _, speed = dive_reference(now + c.response_tau_s, target_time, target_height, hold, c.dive_speed)
+        out = np.where(np.isnan(target_time), 0.0, speed + c.track_gain * (height - z))
         return np.clip(out, -limit, limit)
 
 
