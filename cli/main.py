@@ -184,6 +184,65 @@ def waves(
 
 
 @app.command()
+def fly(
+    overrides: Overrides = None,
+    connect: Annotated[str | None, typer.Option(help="MAVLink connection, e.g. udpin:127.0.0.1:14540.")] = None,
+    policy: Annotated[Path | None, typer.Option(help="Exported policy.pt (default: newest under outputs/).")] = None,
+    autopilot: Annotated[str | None, typer.Option(help="auto, ardupilot (GUIDED) or px4 (OFFBOARD).")] = None,
+    arm: Annotated[bool | None, typer.Option("--arm/--no-arm", help="Arm the vehicle before taking over.")] = None,
+    failsafe: Annotated[str | None, typer.Option(help="On stale data: climb (then hold) or hold.")] = None,
+    camera: Annotated[str | None, typer.Option(help="V4L2 device or video file for the tag estimate.")] = None,
+    dry_run: DryRun = False,
+) -> None:
+    """Land a real or simulated vehicle: the exported policy as a MAVLink offboard node (velocity setpoints)."""
+    options = {"connect": connect, "autopilot": autopilot, "arm": arm, "failsafe": failsafe, "camera": camera}
+    _dispatch("fly", overrides or [], dry_run, policy=str(policy) if policy else None, **options)
+
+
+@app.command("sim-mavlink")
+def sim_mavlink(
+    overrides: Overrides = None,
+    with_node: Annotated[bool, typer.Option("--with-node", help="Also run `fly` against it in this process.")] = False,
+    connect: Annotated[str | None, typer.Option(help="Where the endpoint sends, e.g. udpout:127.0.0.1:14540.")] = None,
+    autopilot: Annotated[str | None, typer.Option(help="Flavour to imitate: ardupilot or px4.")] = None,
+    latency: Annotated[float | None, typer.Option(min=0.0, help="One-way latency in seconds.")] = None,
+    loss: Annotated[float | None, typer.Option(min=0.0, max=0.99, help="Message loss probability.")] = None,
+    perception: Annotated[
+        str | None, typer.Option(help="Tag estimate from sim 'state' or rendered 'apriltag'.")
+    ] = None,
+    dry_run: DryRun = False,
+) -> None:
+    """Serve our MuJoCo vehicle behind a MAVLink endpoint (MAVLink-in-the-loop, not ArduPilot or PX4 SITL)."""
+    options = {"connect": connect, "autopilot": autopilot, "latency_s": latency, "loss": loss, "perception": perception}
+    _dispatch("sim-mavlink", overrides or [], dry_run, with_node=with_node, **options)
+
+
+@app.command()
+def render(
+    overrides: Overrides = None,
+    episodes: Annotated[int, typer.Option(min=1, help="First K evaluation episodes to film.")] = 1,
+    perception: Annotated[str, typer.Option(help="Tag estimate from sim 'state' or rendered 'apriltag'.")] = "state",
+    fps: Annotated[int, typer.Option(min=1, help="Video frame rate.")] = 25,
+    width: Annotated[int, typer.Option(min=16, help="Frame width per view.")] = 320,
+    height: Annotated[int, typer.Option(min=16, help="Frame height per view.")] = 240,
+    dry_run: DryRun = False,
+) -> None:
+    """Write an MP4 (chase camera beside the onboard camera) of the first K episodes, logged to MLflow."""
+    options = {"episodes": episodes, "perception": perception, "fps": fps, "width": width, "height": height}
+    _dispatch("render", overrides or [], dry_run, **options)
+
+
+@app.command("eval-perception")
+def eval_perception(
+    overrides: Overrides = None,
+    seeds: Annotated[int, typer.Option(min=1, help="Paired seeds.")] = 10,
+    dry_run: DryRun = False,
+) -> None:
+    """Fly the same paired seeds on the simulator's tag pose and on rendered AprilTag estimates, side by side."""
+    _dispatch("eval-perception", overrides or [], dry_run, seeds=seeds)
+
+
+@app.command()
 def ui(
     overrides: Overrides = None,
     port: Annotated[int, typer.Option(min=1, max=65535, help="Port on 127.0.0.1.")] = 5000,

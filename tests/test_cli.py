@@ -76,3 +76,10 @@ def test_waves_for_a_seed_are_reproducible(tmp_path: Path, isolated: list[str]) 
         )
         outputs.append(json.loads((tmp_path / name / "waves.json").read_text()))
     assert outputs[0] == outputs[1]
+
+
+def test_every_registered_stage_is_built() -> None:
+    from wavelander.stages import STAGES, resolve
+
+    for name in STAGES:
+        assert callable(resolve(name)), name

@@ -21,6 +21,11 @@ STAGES: dict[str, str] = {
     "ablate": "wavelander.ablation.stage:ablate",
     "reproduce": "wavelander.reproduce:reproduce",
     "waves": "wavelander.waves_report:waves_stage",
+    "fly": "wavelander.deploy.mavlink_node:fly",
+    "sim-mavlink": "wavelander.deploy.sim_endpoint:sim_mavlink",
+    "render": "wavelander.deploy.render:render",
+    "eval-perception": "wavelander.deploy.compare:eval_perception",
+    "fly-ros2": "wavelander.deploy.ros2_node:fly_ros2",
 }
 """Stage name -> "module:function"."""
 

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 
 from wavelander.config.ablation import AblationConfig
 from wavelander.config.curriculum import CurriculumConfig
+from wavelander.config.deploy import DeployConfig
 from wavelander.config.env import EnvConfig
 from wavelander.config.evaluation import EvalConfig
 from wavelander.config.fields import bounded
@@ -51,6 +52,8 @@ class RootConfig:
     """Experiment tracking."""
     ablation: AblationConfig = field(default_factory=AblationConfig)
     """Ablation sweep settings."""
+    deploy: DeployConfig = field(default_factory=DeployConfig)
+    """Deployment path: MAVLink offboard node, MAVLink-in-the-loop endpoint, perception and video."""
 
     def check(self) -> tuple[list[str], str] | None:
         """The device must name a torch device."""
