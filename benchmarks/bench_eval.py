@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import tempfile
 import time
 from pathlib import Path
@@ -78,7 +79,10 @@ def main() -> None:
         total = time.perf_counter() - start
     simulated = sum(r["time_to_touchdown"] if r["landed"] else config.eval.time_limit_s for r in rows)
     print(f"policy: {policy}")
-    print(f"episodes: {len(rows)}  wall: {total:.1f} s (episode loop {wall:.1f} s)  threads: {torch.get_num_threads()}")
+    print(
+        f"episodes: {len(rows)}  wall: {total:.1f} s (episode loop {wall:.1f} s)  "
+        f"worker threads: {config.eval.threads or os.cpu_count()}"
+    )
     print(f"simulated: {simulated:.0f} s  ->  {simulated / wall:.0f} sim-s per wall-s")
     for cell in summarise(rows, config):
         print(
