@@ -3,6 +3,8 @@ and each strategy closed around a 1-D first-order vertical response above the pa
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 import pytest
 
@@ -109,8 +111,8 @@ def test_oracle_planner_refuses_an_instant_whose_path_meets_the_rising_pad_first
     tilt[280] = 0.05
     plan = plan_touchdown(tilt, heave, dt, h=0.6, dive_speed=0.4)
     assert plan.index == 280
-    none = plan_touchdown(np.zeros(3), np.zeros(3), dt, h=5.0, dive_speed=0.4)
-    assert none.index == -1
+    assert plan_touchdown(np.zeros(3), np.zeros(3), dt, h=5.0, dive_speed=0.4).index == -1
+    assert plan_touchdown(np.zeros(1), np.zeros(1), dt, h=0.5, dive_speed=0.4).index == -1
 
 
 def test_oracle_planner_scores_the_worst_tilt_within_the_slack() -> None:
@@ -194,3 +196,15 @@ def test_success_is_reported_as_a_fraction_of_the_oracles_in_the_same_cell() -> 
     ]
     fractions = [c["of_oracle"] for c in add_oracle_fraction(cells)]
     assert fractions == [1.0, pytest.approx(0.25), None, None, None]
+
+
+def test_oracle_never_aims_past_the_time_limit(config) -> None:
+    short = copy.deepcopy(config)
+    short.eval.time_limit_s = 5.0
+    pose = np.zeros((1, 1002, 3))
+    pose[0, :, 1] = 0.3
+    pose[0, 800:, 1] = 0.0  # calm only from 8 s on, after the time limit
+    oracle = Oracle(short, 1, PadFuture(dt=0.01, pose=pose))
+    oracle.engage(np.array([0]))
+    oracle.command(np.array([0]), np.array([[1.0, 0.0, 0.3, 0.0]]))
+    assert 0.0 < oracle.plan[0, 0] <= 5.0

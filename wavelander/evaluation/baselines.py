@@ -190,6 +190,9 @@ def plan_touchdown(
     speed rather than a slow glide keeps the contact instant insensitive to small height errors. Score: worst tilt
     within +-slack_steps of k; among scores within tie_tol of the best, the earliest wins.
     """
+    none = TouchdownPlan(index=-1, target_height=float("nan"), dive_start=float("inf"), score=float("inf"))
+    if len(tilt) < 2:
+        return none
     k = np.arange(1, len(tilt))
     z0 = heave[0] + h
     drop = z0 - heave[1:]
@@ -202,7 +205,7 @@ def plan_touchdown(
     below = valid & (path - heave[np.maximum(earlier, 0)] <= 0.0)
     reachable = (drop >= 0.0) & (start >= lead) & hold_clear & ~below.any(axis=1)
     if not reachable.any():
-        return TouchdownPlan(index=-1, target_height=float("nan"), dive_start=float("inf"), score=float("inf"))
+        return none
     padded = np.pad(tilt, slack_steps, mode="edge")
     worst = np.lib.stride_tricks.sliding_window_view(padded, 2 * slack_steps + 1).max(axis=1)[1:]
     score = np.where(reachable, worst, np.inf)
@@ -271,6 +274,13 @@ class Oracle(Strategy):
         idx = np.minimum(k0 + self.stride * np.arange(steps + 1), pose.shape[0] - 1)
         return np.hypot(pose[idx, 1], pose[idx, 2]), pose[idx, 0]
 
+    def _horizon(self, now: float) -> int:
+        """Candidate steps ahead: horizon_s, but never past the episode's time limit or the known motion."""
+        end = min(
+            now + self.cfg.horizon_s, self.config.eval.time_limit_s, (self.future.pose.shape[1] - 1) * self.future.dt
+        )
+        return max(int((end - now) / self.dt + 1e-9), 0)
+
     def command(self, rows: np.ndarray, obs: np.ndarray) -> np.ndarray:
         c, now, limit = self.cfg, self.future.time, self.config.env.action_clip
         pose = self.future.pose[rows]
@@ -279,7 +289,7 @@ class Oracle(Strategy):
         committed = (now + c.response_tau_s >= dive_start) & (now <= target_time + c.slack_s + c.response_tau_s)
         for j in np.flatnonzero(~committed & (now >= self.next_plan[rows])):
             row = rows[j]
-            tilt, heave = self._series(row, now, round(c.horizon_s / self.dt))
+            tilt, heave = self._series(row, now, self._horizon(now))
             plan = plan_touchdown(
                 tilt,
                 heave,
