@@ -1,5 +1,15 @@
 """Vehicle models: load the project's MJCF or a Menagerie original, and extract what the controller and the
-batched scene need (mass, inertia, actuator allocation, landing gear) from the compiled model."""
+batched scene need (mass, inertia, actuator allocation, landing gear) from the compiled model.
+
+Adaptations of a Menagerie model (vehicle.source=menagerie), all stated here because they change the original:
+- both: four landing-gear spheres added (vehicle.menagerie_gear; Menagerie models have none), the evaluation's
+  physics step and Euler integrator instead of Menagerie's (X2: 0.01 s; CF2: RK4), and no fluid drag (the
+  batched scene applies only gravity and the rotor wrench, as for the builtin models);
+- CF2: its three body-moment actuators (gear 1e-5 N m over ctrl [-1, 1]) get a control range worth
+  vehicle.menagerie_moment_limit_nm, the builtin CF2's rotor capability; its single thrust actuator keeps 0.35 N;
+- X2: if the allocation has rank 3 (upstream issue #219: rotors 1 and 4 share a yaw sign), the yaw signs are set
+  so that diagonal rotors share one (as upstream PR #220 does).
+"""
 
 from __future__ import annotations
 
