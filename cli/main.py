@@ -108,7 +108,7 @@ def evaluate(
     """Evaluate vertical strategies in MuJoCo on paired seeds and write the paper's table and figures."""
     extra = [f"eval={grid}"] if grid else []
     extra += [f"eval.seeds={seeds}"] if seeds is not None else []
-    extra += [f"eval.policy={policy}"] if policy is not None else []
+    extra += [f"eval.policy='{policy}'"] if policy is not None else []
     extra += [f"eval.traces={traces}"] if traces is not None else []
     _dispatch("evaluate", extra + (overrides or []), dry_run)
 
@@ -165,7 +165,7 @@ def reproduce(
 ) -> None:
     """Reproduce the paper's Table II with the shipped policy: both vehicles x 30/40/60 deg x 100 paired seeds."""
     extra = [f"eval.seeds={seeds}"] if seeds is not None else []
-    extra += [f"eval.policy={policy}"] if policy is not None else []
+    extra += [f"eval.policy='{policy}'"] if policy is not None else []
     _dispatch("reproduce", extra + (overrides or []), dry_run)
 
 

@@ -83,3 +83,10 @@ def test_every_registered_stage_is_built() -> None:
 
     for name in STAGES:
         assert callable(resolve(name)), name
+
+
+def test_policy_paths_with_equals_signs_reach_the_config(tmp_path: Path) -> None:
+    policy = tmp_path / "train" / "20260101-train_wave=train_ppo=cpu" / "exported" / "policy.pt"
+    result = runner.invoke(app, ["eval", "--policy", str(policy), "--dry-run"])
+    assert result.exit_code == 0, result.output
+    assert "ppo=cpu" in result.output.replace("\n", "")
