@@ -85,8 +85,7 @@ def test_every_registered_stage_is_built() -> None:
         assert callable(resolve(name)), name
 
 
-def test_policy_paths_with_equals_signs_reach_the_config(tmp_path: Path) -> None:
-    policy = tmp_path / "train" / "20260101-train_wave=train_ppo=cpu" / "exported" / "policy.pt"
-    result = runner.invoke(app, ["eval", "--policy", str(policy), "--dry-run"])
+def test_policy_paths_with_equals_signs_reach_the_config() -> None:
+    result = runner.invoke(app, ["eval", "--policy", "runs/a=b,c/policy.pt", "--dry-run"])
     assert result.exit_code == 0, result.output
-    assert "ppo=cpu" in result.output.replace("\n", "")
+    assert "policy: runs/a=b,c/policy.pt" in result.output
