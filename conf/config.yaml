@@ -8,6 +8,7 @@ defaults:
   - curriculum: linear
   - ppo: paper
   - eval: default
+  - disturbance: none
   - _self_
 
 seed: 0

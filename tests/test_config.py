@@ -12,7 +12,8 @@ from wavelander.errors import ConfigError
 @pytest.mark.parametrize(("group", "option"), [(g, o) for g in GROUPS for o in available_options(g)])
 def test_every_preset_composes_and_validates(group: str, option: str) -> None:
     config = compose([f"{group}={option}"])
-    assert getattr(config, group).name == option
+    node = config.eval.disturbance if group == "disturbance" else getattr(config, group)
+    assert node.name == option
 
 
 def test_reward_defaults_are_the_papers_table() -> None:

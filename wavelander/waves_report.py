@@ -9,8 +9,9 @@ import numpy as np
 from rich.table import Table
 
 from wavelander.config.root import RootConfig
+from wavelander.platform_motion import platform_motion
 from wavelander.run_context import RunContext
-from wavelander.wave import WaveTrajectory, episode_rngs, rollout, sample_episode_params
+from wavelander.wave import WaveTrajectory, episode_rngs
 
 CALM_TILT = 0.10
 """Tilt (rad) at or below which the pad counts as calm: the paper's touchdown success threshold."""
@@ -35,8 +36,7 @@ def wave_statistics(trajectory: WaveTrajectory) -> dict[str, float]:
 def sample_trajectories(config: RootConfig, seeds: int, duration_s: float) -> WaveTrajectory:
     """Seeds 0..N-1 of the composed wave preset, with the same per-episode streams as the evaluation."""
     rngs = episode_rngs(config.seed, range(seeds))
-    params = sample_episode_params(config.wave, rngs)
-    return rollout(params, rngs, math.ceil(duration_s / config.wave.dt))
+    return platform_motion(config.wave, rngs, math.ceil(duration_s / config.wave.dt))
 
 
 def plot_trajectories(trajectory: WaveTrajectory, title: str, path: str, shown: int = 4) -> None:

@@ -19,7 +19,7 @@ from wavelander.config.fields import validate
 from wavelander.config.root import RootConfig
 from wavelander.errors import ConfigError
 
-GROUPS = ("wave", "vehicle", "reward", "curriculum", "ppo", "eval")
+GROUPS = ("wave", "vehicle", "reward", "curriculum", "ppo", "eval", "disturbance")
 """Config groups with presets under conf/<group>/."""
 
 

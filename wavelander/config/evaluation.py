@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from wavelander.config.baselines import OracleConfig, PredictiveConfig, WaitCalmConfig
+from wavelander.config.disturbance import DisturbanceConfig
 from wavelander.config.fields import bounded
 
 
@@ -85,6 +87,14 @@ class EvalConfig:
     """Write per-step traces of the first K seeds and the policy-behaviour figure."""
     constant: ConstantStrategyConfig = field(default_factory=ConstantStrategyConfig)
     """Parameters of the `constant` strategy."""
+    wait_calm: WaitCalmConfig = field(default_factory=WaitCalmConfig)
+    """Parameters of the `wait_calm` strategy."""
+    predictive: PredictiveConfig = field(default_factory=PredictiveConfig)
+    """Parameters of the `predictive` strategy."""
+    oracle: OracleConfig = field(default_factory=OracleConfig)
+    """Parameters of the `oracle` strategy (an upper bound that reads the pad's future)."""
+    disturbance: DisturbanceConfig = field(default_factory=DisturbanceConfig)
+    """Sensing and actuation disturbances of the generalisation suite (presets: disturbance=NAME)."""
 
     def check(self) -> tuple[list[str], str] | None:
         """Cross-field consistency: ranges must not be inverted."""

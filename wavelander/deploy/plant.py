@@ -17,11 +17,12 @@ from wavelander.attitude import quat_from_roll_pitch, tilt_from_quat
 from wavelander.config import RootConfig
 from wavelander.control.cascade import Gains, attitude_torque, desired_acceleration, desired_rotation, limit_tilt, mix
 from wavelander.evaluation.protocol import gear_kinematics
+from wavelander.platform_motion import platform_motion
 from wavelander.sim.contact import sphere_contacts
 from wavelander.sim.rotation import quat_to_mat
 from wavelander.sim.scene import BatchScene
 from wavelander.sim.vehicle import load_vehicle
-from wavelander.wave import episode_rngs, rollout, sample_episode_params
+from wavelander.wave import episode_rngs
 
 
 class Plant(Protocol):
@@ -66,7 +67,7 @@ class CascadePlant:
         wave = config.wave
         rngs = episode_rngs(config.seed, [wave_seed])
         steps = int(np.ceil(duration_s / wave.dt)) + 2
-        trajectory = rollout(sample_episode_params(wave, rngs), rngs, steps)
+        trajectory = platform_motion(wave, rngs, steps)
         self.wave_dt, self.wave_pose, self.wave_rate = wave.dt, trajectory.pose[0], trajectory.rate[0]
         qpos = np.zeros((1, 7))
         qpos[0, :2] = init_offset

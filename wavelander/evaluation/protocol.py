@@ -21,13 +21,23 @@ from wavelander.config.vehicle import VehicleConfig
 from wavelander.config.wave import WaveConfig
 from wavelander.control.cascade import CascadedController, Gains
 from wavelander.errors import ConfigError
+from wavelander.evaluation.baselines import PadFuture
+from wavelander.evaluation.disturbances import (
+    ObservationChannel,
+    disturbance_rng,
+    draw_disturbance,
+    gust_force,
+    latency_ticks,
+    scaled_vehicle,
+)
 from wavelander.evaluation.strategies import STRATEGIES, Strategy
 from wavelander.observation import build_observation
+from wavelander.platform_motion import platform_motion
 from wavelander.sim.contact import sphere_contacts
 from wavelander.sim.rotation import cross, mat_vec, quat_to_mat
 from wavelander.sim.scene import BatchScene
 from wavelander.sim.vehicle import Vehicle
-from wavelander.wave import episode_rngs, rollout, sample_episode_params
+from wavelander.wave import episode_rngs
 
 EPISODE_FIELDS = (
     "vehicle",
@@ -103,7 +113,7 @@ def wave_track(seed: int, cfg: WaveConfig, seeds: int, duration: float) -> WaveT
     """Pad motion of every seed of one preset over `duration` seconds (plus two steps for interpolation)."""
     steps = int(np.ceil(duration / cfg.dt)) + 2
     rngs = episode_rngs(seed, range(seeds))
-    trajectory = rollout(sample_episode_params(cfg, rngs), rngs, steps)
+    trajectory = platform_motion(cfg, rngs, steps)
     return WaveTrack(dt=cfg.dt, pose=trajectory.pose, rate=trajectory.rate)
 
 
@@ -149,7 +159,8 @@ class EpisodeBatch:
 
     PER_EPISODE = (
         "ids", "pose", "rate", "pad_velocity", "strategy_of", "noise", "engaged", "aligned_ticks", "align_time",
-        "previous_tilt", "v_ref_z", "going_up", "retreats", "max_tilt", "max_body_tilt", "done",
+        "previous_tilt", "v_ref_z", "going_up", "retreats", "max_tilt", "max_body_tilt", "done", "gust_start",
+        "gust_direction",
     )  # fmt: skip
     """Per-episode arrays (first axis = episode), shrunk together when finished episodes are dropped."""
 
@@ -174,12 +185,22 @@ class EpisodeBatch:
         self.pad_velocity = np.zeros((n, 2)) if pad_velocity is None else np.asarray(pad_velocity, dtype=float)
         self.strategy_names = sorted({s.strategy for s in specs})
         self.strategy_of = np.array([self.strategy_names.index(s.strategy) for s in specs])
+        self.pad_future = None
+        if "oracle" in self.strategy_names:
+            mine = self.strategy_of == self.strategy_names.index("oracle")
+            self.pad_future = PadFuture(dt=next(iter(tracks.values())).dt, pose=self.pose[mine])
+            shared = {**shared, "oracle": self.pad_future}
         self.strategies: list[Strategy] = [
             STRATEGIES[name](config, int((self.strategy_of == k).sum()), shared.get(name))
             for k, name in enumerate(self.strategy_names)
         ]
         control_steps = int(np.ceil(e.time_limit_s / config.control_dt)) + 1
         self.noise = np.stack([observation_noise(config, s.seed, control_steps) for s in specs])
+        draws = [draw_disturbance(e.disturbance, disturbance_rng(config.seed, s.seed), control_steps) for s in specs]
+        self.channel = ObservationChannel(latency_ticks(e.disturbance, config.control_dt), draws)
+        self.gust_start = np.array([d.gust_start for d in draws])
+        self.gust_direction = np.array([d.gust_direction for d in draws])
+        self.physical = scaled_vehicle(vehicle, e.disturbance.mass_scale)
         self.engaged = np.zeros(n, dtype=bool)
         self.aligned_ticks = np.zeros(n, dtype=int)
         self.align_time = np.full(n, np.nan)
@@ -191,7 +212,7 @@ class EpisodeBatch:
         self.max_body_tilt = np.zeros(n)
         self.done = np.zeros(n, dtype=bool)
         self.controller = CascadedController(vehicle, Gains.from_config(vehicle_cfg), n, e.physics_dt)
-        self.scene = BatchScene(vehicle, n, e.pad_half_size_m, e.pad_thickness_m, e.physics_dt)
+        self.scene = BatchScene(self.physical, n, e.pad_half_size_m, e.pad_thickness_m, e.physics_dt)
         start = starts[[s.seed for s in specs]]
         heave0 = self.pose[:, 0, 0]
         qpos = np.zeros((n, 7))
@@ -212,9 +233,10 @@ class EpisodeBatch:
         for name in self.PER_EPISODE:
             setattr(self, name, getattr(self, name)[mask])
         self.controller.keep(mask)
+        self.channel.keep(mask)
         qpos, qvel = self.scene.qpos[mask].copy(), self.scene.qvel[mask].copy()
         e = self.config.eval
-        self.scene = BatchScene(self.vehicle, int(mask.sum()), e.pad_half_size_m, e.pad_thickness_m, e.physics_dt)
+        self.scene = BatchScene(self.physical, int(mask.sum()), e.pad_half_size_m, e.pad_thickness_m, e.physics_dt)
         self.scene.set_state(qpos, qvel)
 
 
@@ -319,6 +341,9 @@ def simulate(
                     )
         ctrl = batch.controller(position, velocity, rotation, omega, pad_xy, batch.pad_velocity, batch.v_ref_z)
         batch.scene.apply(ctrl, rotation)
+        if e.disturbance.gust_accel > 0:
+            mass = np.full(len(batch.ids), batch.physical.mass)
+            batch.scene.xfrc[:, :3] += gust_force(t, batch.gust_start, batch.gust_direction, e.disturbance, mass)
         batch.scene.set_pads(pad_position, pad_quat)
         batch.scene.step()
         step += 1
@@ -341,7 +366,7 @@ def _control_tick(
     if tick == 0:
         batch.previous_tilt = tilt_from_quat(pad_quat)
     obs, batch.previous_tilt = build_observation(h, hdot, pad_quat, batch.previous_tilt, config.control_dt)
-    obs = obs + batch.noise[:, tick]
+    obs = batch.channel(tick, obs + batch.noise[:, tick])
     offset = np.hypot(*(position[:, :2] - pad_xy).T)
     speed = np.hypot(*(velocity[:, :2] - batch.pad_velocity).T)
     aligned = (offset <= e.align_radius_m) & (speed <= e.align_speed_mps)
@@ -354,6 +379,8 @@ def _control_tick(
             rows = batch.local_rows(k, engage)
             if rows.size:
                 strategy.engage(rows)
+    if batch.pad_future is not None:
+        batch.pad_future.time = t
     acting = batch.engaged & ~batch.done
     v_ref = np.zeros(len(h))
     for k, strategy in enumerate(batch.strategies):

@@ -18,7 +18,13 @@ from wavelander.errors import ConfigError
 STRATEGIES: dict[str, type[Strategy]] = {}
 """Registry of strategies by name."""
 
-DISPLAY_NAMES = {"wavelander": "WaveLander", "constant": "Constant descent"}
+DISPLAY_NAMES = {
+    "wavelander": "WaveLander",
+    "constant": "Constant descent",
+    "wait_calm": "Wait for calm",
+    "predictive": "Predictive timing",
+    "oracle": "Oracle (upper bound)",
+}
 """Names used in tables and figures (others appear as registered)."""
 
 
