@@ -108,10 +108,11 @@ def test_randomisation_stays_in_its_ranges_and_covers_them() -> None:
 def test_tilt_scale_shrinks_the_pad_tilt_of_new_episodes() -> None:
     env = make(64)
     env.set_tilt_scale(0.25)
-    for _ in range(150):
+    restarted = torch.zeros(64, dtype=torch.bool)
+    for _ in range(300):
         _, _, done, _ = env.step(torch.full((64, 1), -0.45))
-        if done.any():
-            assert env.wave_params.bound[done.bool(), 1].max().item() <= math.radians(60) * 0.25 + 1e-6
+        restarted |= done.bool()
+    assert restarted.all()
     assert env.wave_params.bound[:, 1].max().item() <= math.radians(60) * 0.25 + 1e-6
 
 
