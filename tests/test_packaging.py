@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-import tomllib
 from pathlib import Path
+
+import pytest
 
 from wavelander.config.compose import config_dir
 
@@ -11,6 +12,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_every_source_package_is_declared_for_the_wheel() -> None:
+    tomllib = pytest.importorskip("tomllib")
     declared = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
     found = {"wavelander.conf"}
     for top in ("wavelander", "cli"):
