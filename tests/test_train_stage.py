@@ -15,6 +15,7 @@ from wavelander.config import compose
 from wavelander.errors import CheckpointError
 from wavelander.stages import run_stage, stage_overrides
 from wavelander.training.checkpoint import load_checkpoint, periodic_checkpoints
+from wavelander.training.stage import Trainer
 
 TINY = [
     "ppo.num_envs=32",
@@ -107,3 +108,25 @@ def test_seeded_training_is_reproducible(isolated: list[str]) -> None:
     weights = [load_checkpoint(run / "checkpoints" / "model_0.pt")["actor_state_dict"] for run in (a, b, c)]
     assert all(torch.equal(weights[0][k], weights[1][k]) for k in weights[0])
     assert not all(torch.equal(weights[0][k], weights[2][k]) for k in weights[0])
+
+
+def test_an_interrupted_run_keeps_its_checkpoints_and_resumes(
+    tmp_path: Path, isolated: list[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    original = Trainer.on_iteration
+
+    def interrupt_after_second_update(self: Trainer, summary: dict) -> None:
+        original(self, summary)
+        if summary["iteration"] == 1:
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(Trainer, "on_iteration", interrupt_after_second_update)
+    with pytest.raises(KeyboardInterrupt):
+        train(isolated, "ppo.max_iterations=4", "run_name=cut")
+    monkeypatch.undo()
+    cut = next((tmp_path / "train").glob("*-cut"))
+    assert json.loads((cut / "status.json").read_text())["status"] == "KILLED"
+    assert [p.name for p in periodic_checkpoints(cut)] == ["model_0.pt"]
+    assert not list((cut / "checkpoints").glob(".*tmp*"))
+    resumed = train(isolated, "ppo.max_iterations=3", f"resume={cut}")
+    assert [p.name for p in periodic_checkpoints(resumed)] == ["model_1.pt", "model_2.pt"]
