@@ -15,5 +15,5 @@ class CurriculumConfig:
     """Preset label."""
     start_scale: float = bounded(0.25, ge=0.0, le=1.0)
     """Fraction of the training tilt bound used at the first iteration."""
-    ramp_fraction: float = bounded(0.5, ge=0.0, le=1.0)
+    ramp_fraction: float = bounded(0.2, ge=0.0, le=1.0)
     """Fraction of max_iterations over which the scale rises linearly to 1 (0 disables the curriculum)."""
