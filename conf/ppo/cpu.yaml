@@ -1,9 +1,11 @@
 # CPU preset (2 cores, no GPU): the paper's networks and PPO settings at a scale that fits about 15 minutes.
-# Changed from ppo/paper by measurement on a 2-core machine; see the training issue's closing note.
+# Changed from ppo/paper by measurement on a shared 2-core machine: 1024 envs x 32 steps (2.6-3.2 s per
+# iteration, the GRU update about 90 % of it, the env under 2 %); 4 mini-batches of 256 envs; one torch thread
+# (2.4-3.2 s per iteration against 2.9-9 s with two, under load from other processes); validation every 20.
 name: cpu
 num_envs: 1024
 num_steps_per_env: 32
-max_iterations: 300
+max_iterations: 250
 actor_hidden_dims: [128, 64]
 critic_hidden_dims: [256, 128]
 rnn_hidden_dim: 64
