@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import contextlib
 import json
+import os
 import shutil
 import time
 from typing import Any
@@ -123,7 +124,10 @@ class Trainer:
             self.runner.save(str(self.checkpoint_dir / BEST))
         entry = {"iteration": iteration, "wall_time_s": time.monotonic() - self.started, **metrics}
         self.history.append(entry)
-        (self.ctx.run_dir / "validation.json").write_text(json.dumps(self.history, indent=2))
+        path = self.ctx.run_dir / "validation.json"
+        tmp = path.with_name(".validation.json.tmp")
+        tmp.write_text(json.dumps(self.history, indent=2))
+        os.replace(tmp, path)
         return metrics
 
     def on_iteration(self, summary: dict[str, Any]) -> None:
