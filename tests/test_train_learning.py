@@ -1,7 +1,8 @@
 """A short CPU training run learns touchdown timing: best validation success above constant descent's.
 
-The margin (0.03 on 256 paired episodes) is what the CPU preset reaches in 150 iterations (measured best 0.53
-against 0.49); a run that learns only to retreat from tilted pads ends below constant descent and fails.
+Known to fail at present (see the training issue's closing note): measured best 0.484 in 150 iterations and
+0.531 in 400, against constant descent's 0.492 on the same 256 seeded episodes. A run that learns only to
+retreat from tilted pads ends below constant descent and fails this test.
 """
 
 from __future__ import annotations
