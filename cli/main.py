@@ -161,12 +161,16 @@ def reproduce(
     overrides: Overrides = None,
     seeds: Annotated[int | None, typer.Option(min=1, help="Paired seeds per cell (paper: 100).")] = None,
     policy: Annotated[Path | None, typer.Option(help="Exported policy.pt (default: the shipped policy).")] = None,
+    extended: Annotated[
+        bool, typer.Option("--extended", help="Every strategy, ship-like and out-of-band motion (eval=extended).")
+    ] = False,
     dry_run: DryRun = False,
 ) -> None:
     """Reproduce the paper's Table II with the shipped policy: both vehicles x 30/40/60 deg x 100 paired seeds."""
-    extra = [f"eval.seeds={seeds}"] if seeds is not None else []
+    extra = ["eval=extended"] if extended else []
+    extra += [f"eval.seeds={seeds}"] if seeds is not None else []
     extra += [f"eval.policy='{policy}'"] if policy is not None else []
-    _dispatch("reproduce", extra + (overrides or []), dry_run)
+    _dispatch("reproduce", extra + (overrides or []), dry_run, extended=extended)
 
 
 @app.command()

@@ -101,12 +101,48 @@ def reproduction_markdown(rows: list[dict[str, Any]], summary: dict[str, Any], p
     return "\n".join(lines) + "\n"
 
 
-def reproduce(config: RootConfig, ctx: RunContext) -> None:
-    """Run the grid with the shipped policy (or --policy) and write reproduction.md and reproduction.json."""
+def extended_markdown(summary: dict[str, Any]) -> str:
+    """Every strategy per (vehicle, wave): success with interval, fraction of the oracle, paired p vs constant."""
+    strategies = [s for s in summary["strategies"] if s != "oracle"] + ["oracle"] * ("oracle" in summary["strategies"])
+    lines = [
+        f"# Extended comparison ({summary['seeds']} paired seeds per cell)",
+        "",
+        "Each entry: success [Wilson 95 % interval], fraction of the oracle's success in the same cell, and the "
+        "exact paired McNemar p against constant descent. The oracle knows the pad's future: an upper bound.",
+        "",
+        "| vehicle | wave | " + " | ".join(strategies) + " |",
+        "|---|---|" + "---|" * len(strategies),
+    ]
+    for vehicle in summary["vehicles"]:
+        for wave in summary["waves"]:
+            entries = []
+            for strategy in strategies:
+                cell = _cell(summary["cells"], strategy, vehicle, wave)
+                if cell is None:
+                    entries.append("-")
+                    continue
+                low, high = cell["success_ci95"]
+                text = f"{_pct(cell['success_rate'])} [{_pct(low)}, {_pct(high)}]"
+                if cell.get("of_oracle") is not None and strategy != "oracle":
+                    text += f" {cell['of_oracle']:.2f}x"
+                if "mcnemar_vs_constant" in cell:
+                    text += f" p={cell['mcnemar_vs_constant']['p_value']:.2g}"
+                entries.append(text)
+            lines.append(f"| {vehicle.upper()} | {wave} | " + " | ".join(entries) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def reproduce(config: RootConfig, ctx: RunContext, extended: bool = False) -> None:
+    """Run the grid with the shipped policy (or --policy) and write reproduction.md (or extended.md) and json."""
     policy = config.eval.policy or str(shipped_policy())
     config = dataclasses.replace(config, eval=dataclasses.replace(config.eval, policy=policy))
     evaluate(config, ctx)
     summary = json.loads((ctx.run_dir / "summary.json").read_text())
+    if extended:
+        (ctx.run_dir / "extended.md").write_text(extended_markdown(summary))
+        ctx.console.print((ctx.run_dir / "extended.md").read_text())
+        ctx.log_artifact(ctx.run_dir / "extended.md")
+        return
     rows = comparison(summary)
     (ctx.run_dir / "reproduction.json").write_text(json.dumps(rows, indent=2))
     (ctx.run_dir / "reproduction.md").write_text(reproduction_markdown(rows, summary, policy))

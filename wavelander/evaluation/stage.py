@@ -27,6 +27,7 @@ from wavelander.config.vehicle import VehicleConfig
 from wavelander.config.wave import WaveConfig
 from wavelander.errors import CheckpointError
 from wavelander.evaluation import figures
+from wavelander.evaluation.baselines import add_oracle_fraction
 from wavelander.evaluation.metrics import paired_test, summarise_cell
 from wavelander.evaluation.protocol import (
     EPISODE_FIELDS,
@@ -171,7 +172,8 @@ def run_grid(
 
 
 def summarise(rows: list[dict], config: RootConfig) -> list[dict[str, Any]]:
-    """One summary per (vehicle, wave, strategy) cell, with the paired test against `constant` where it ran."""
+    """One summary per (vehicle, wave, strategy) cell, with the paired test against `constant` where it ran and
+    the success as a fraction of the oracle's where the oracle ran."""
     cells = []
     keys = sorted({(r["vehicle"], r["wave"], r["strategy"]) for r in rows})
     for vehicle, wave, strategy in keys:
@@ -181,7 +183,7 @@ def summarise(rows: list[dict], config: RootConfig) -> list[dict[str, Any]]:
         if strategy != "constant" and reference:
             cell["mcnemar_vs_constant"] = paired_test(mine, reference)
         cells.append(cell)
-    return cells
+    return add_oracle_fraction(cells)
 
 
 def table_markdown(cells: list[dict], waves: list[str], vehicles: list[str], threshold: float) -> str:
