@@ -129,3 +129,38 @@ def test_seeded_envs_replay_exactly_and_seeds_differ() -> None:
     a, b, c = rollout(3), rollout(3), rollout(4)
     assert torch.equal(a[0], b[0]) and torch.equal(a[1], b[1])
     assert not torch.equal(a[0], c[0])
+
+
+def _true_tilt(env: LandingEnv) -> torch.Tensor:
+    from wavelander.attitude import quat_from_roll_pitch, tilt_from_quat
+
+    return tilt_from_quat(quat_from_roll_pitch(env.wave_state.pose[:, 1], env.wave_state.pose[:, 2]))
+
+
+def test_tilt_rate_is_the_backward_difference_even_when_other_envs_reset() -> None:
+    overrides = ["wave=30deg", "env.obs_noise_attitude=0", "env.init_height_min=0.3", "env.init_height_max=3.0"]
+    env = LandingEnv(compose(overrides), 128, seed=3)
+    previous, checked = _true_tilt(env), 0
+    for _ in range(200):
+        _, _, done, _ = env.step(torch.full((128, 1), -0.3))
+        tilt, observed = _true_tilt(env), env.get_observations()["policy"]
+        kept = ~done.bool()
+        if bool((~kept).any()):
+            expected = (tilt - previous) / env.dt
+            torch.testing.assert_close(observed[kept, 3], expected[kept], atol=1e-4, rtol=0)
+            checked += int(kept.sum())
+        previous = tilt
+    assert checked > 1000
+
+
+def test_touchdown_outcome_keeps_the_tilt_at_contact_after_the_env_resets() -> None:
+    env = LandingEnv(compose(["wave=60deg", "env.init_height_min=0.3", "env.init_height_max=2.0"]), 128, seed=4)
+    for _ in range(300):
+        tilt_before = _true_tilt(env)
+        _, _, done, extras = env.step(torch.full((128, 1), -0.45))
+        touched = done.bool() & extras["outcome"]["contact"]
+        if bool(touched.any()):
+            break
+    contact_tilt = extras["outcome"]["tilt"][touched]
+    assert not torch.allclose(contact_tilt, _true_tilt(env)[touched])
+    assert torch.all((contact_tilt - tilt_before[touched]).abs() < 0.05)

@@ -84,7 +84,7 @@ class LandingEnv(VecEnv):
         self.wave_params = params
         self.wave_state = wave.initial_state(params)
         self._reset(torch.arange(n, device=device))
-        self._obs = self._observe()
+        self._obs = self._observe(self._clean_observation()[3])
 
     # --- VecEnv --------------------------------------------------------------------------------------------------
 
@@ -113,7 +113,7 @@ class LandingEnv(VecEnv):
         for term, value in terms.items():
             self.episode_sums[term] += value
         self.previous_command = command
-        self.previous_tilt = tilt
+        self.previous_tilt = tilt.clone()
 
         done = contact | time_out
         extras = {
@@ -124,7 +124,8 @@ class LandingEnv(VecEnv):
         ids = done.nonzero().squeeze(-1)
         if len(ids) > 0:
             self._reset(ids)
-        self._obs = self._observe(clean if len(ids) == 0 else None)
+            clean[ids] = self._clean_observation()[3][ids]
+        self._obs = self._observe(clean)
         return self._obs, reward, done.long(), extras
 
     # --- internals -----------------------------------------------------------------------------------------------
@@ -146,10 +147,8 @@ class LandingEnv(VecEnv):
         obs, tilt = build_observation(h, hdot, quat, self.previous_tilt, self.dt)
         return h, hdot, tilt, obs
 
-    def _observe(self, clean: torch.Tensor | None = None) -> TensorDict:
-        """Actor and critic observations of the current state (clean is reused when no env was reset)."""
-        if clean is None:
-            clean = self._clean_observation()[3]
+    def _observe(self, clean: torch.Tensor) -> TensorDict:
+        """Actor and critic observations from the noise-free observation of the current state."""
         cfg = self.env_cfg
         scale = torch.tensor(
             [cfg.obs_noise_height, cfg.obs_noise_height, cfg.obs_noise_attitude, cfg.obs_noise_attitude],
