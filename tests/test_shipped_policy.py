@@ -1,0 +1,37 @@
+"""The shipped policy loads, matches its policy.json, and says how it was trained."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import onnxruntime
+import torch
+
+from wavelander.observation import OBSERVATION_NAMES
+from wavelander.policies import shipped_policy
+from wavelander.policy import load_policy
+
+
+def test_shipped_files_load_and_match_their_metadata() -> None:
+    path = shipped_policy()
+    meta = json.loads((path.parent / "policy.json").read_text())
+    assert meta["observation"] == list(OBSERVATION_NAMES)
+    assert meta["action_clip"] == 0.45 and meta["control_dt"] == 0.02
+    policy = load_policy(str(path), "unused")
+    assert policy.hidden_shape == (meta["rnn_num_layers"], meta["rnn_hidden_dim"])
+
+    obs = np.random.default_rng(0).normal(size=(5, 4)).astype(np.float32)
+    hidden = np.zeros((meta["rnn_num_layers"], 5, meta["rnn_hidden_dim"]), dtype=np.float32)
+    with torch.no_grad():
+        scripted, _ = torch.jit.load(str(path))(torch.as_tensor(obs), torch.as_tensor(hidden))
+    session = onnxruntime.InferenceSession(str(path.parent / "policy.onnx"))
+    onnx_action = session.run(None, {"obs": obs, "h_in": hidden})[0]
+    np.testing.assert_allclose(onnx_action, scripted.numpy(), atol=1e-5)
+
+
+def test_shipped_policy_records_its_training() -> None:
+    folder = shipped_policy().parent
+    record = (folder / "TRAINING.md").read_text()
+    assert "wavelander train" in record and "git commit" in record
+    assert len((folder / "validation.csv").read_text().splitlines()) > 2
