@@ -89,3 +89,9 @@ def test_policy_paths_with_equals_signs_reach_the_config() -> None:
     result = runner.invoke(app, ["eval", "--policy", "runs/a=b,c/policy.pt", "--dry-run"])
     assert result.exit_code == 0, result.output
     assert "policy: runs/a=b,c/policy.pt" in result.output
+
+
+def test_training_on_an_evaluation_only_motion_is_refused(isolated: list[str]) -> None:
+    result = runner.invoke(app, ["train", *isolated, "wave=ship_ss4"])
+    assert result.exit_code != 0
+    assert "evaluation-only motion" in result.output and "Traceback" not in result.output

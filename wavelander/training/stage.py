@@ -18,6 +18,7 @@ import torch
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
 from wavelander.config.root import RootConfig
+from wavelander.errors import ConfigError
 from wavelander.run_context import RunContext
 from wavelander.training import writer
 from wavelander.training.checkpoint import BEST, CHECKPOINT_DIR, load_checkpoint, resolve_checkpoint
@@ -183,6 +184,12 @@ def _progress(ctx: RunContext) -> Progress:
 
 def train(config: RootConfig, ctx: RunContext) -> None:
     """Train, validate every ppo.validation_interval iterations, export the best checkpoint."""
+    if config.wave.kind != "multisine":
+        raise ConfigError(
+            f"wave={config.wave.name} (kind {config.wave.kind}) is an evaluation-only motion: the training env "
+            "implements the paper's multisine model",
+            fix="train on wave=train or a multisine preset and evaluate on this one",
+        )
     if config.ppo.torch_threads > 0:
         torch.set_num_threads(config.ppo.torch_threads)
     with writer.bound(ctx), _progress(ctx) as progress:
