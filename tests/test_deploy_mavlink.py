@@ -17,22 +17,12 @@ import pytest
 pytest.importorskip("pymavlink")
 torch = pytest.importorskip("torch")
 
+from test_eval_fixtures import SlowingDescent  # noqa: E402
+
 from wavelander.config import compose  # noqa: E402
 from wavelander.config.deploy import DeployConfig  # noqa: E402
 from wavelander.deploy.mavlink_node import build_node  # noqa: E402
 from wavelander.deploy.sim_endpoint import build_endpoint  # noqa: E402
-
-
-class SlowingDescent(torch.nn.Module):
-    """A GRU policy with the exported signature whose action descends and slows near the pad: v = -(0.5 h + 0.15)."""
-
-    def __init__(self) -> None:
-        super().__init__()
-        self.gru = torch.nn.GRU(4, 8, 1)
-
-    def forward(self, obs: torch.Tensor, hidden: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        out, hidden = self.gru(obs.unsqueeze(0), hidden)
-        return -(0.5 * obs[:, :1] + 0.15) + 0.0 * out[0, :, :1], hidden
 
 
 @pytest.fixture(scope="module")

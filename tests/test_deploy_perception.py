@@ -108,15 +108,7 @@ def test_estimator_error_bounds_on_rendered_frames():
 def save_descending_policy(folder) -> None:
     """An exported-format TorchScript GRU policy that descends and slows near the pad: v = -(0.5 h + 0.15)."""
     import torch
-
-    class SlowingDescent(torch.nn.Module):
-        def __init__(self) -> None:
-            super().__init__()
-            self.gru = torch.nn.GRU(4, 8, 1)
-
-        def forward(self, obs: torch.Tensor, hidden: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-            out, hidden = self.gru(obs.unsqueeze(0), hidden)
-            return -(0.5 * obs[:, :1] + 0.15) + 0.0 * out[0, :, :1], hidden
+    from test_eval_fixtures import SlowingDescent
 
     folder.mkdir(parents=True)
     torch.jit.script(SlowingDescent()).save(str(folder / "policy.pt"))

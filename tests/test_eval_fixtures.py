@@ -24,6 +24,18 @@ class TinyPolicy(torch.nn.Module):
         return self.head(out[0]), hidden
 
 
+class SlowingDescent(torch.nn.Module):
+    """A GRU policy with the exported signature whose action descends and slows near the pad: v = -(0.5 h + 0.15)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.gru = torch.nn.GRU(4, 8, 1)
+
+    def forward(self, obs: torch.Tensor, hidden: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        out, hidden = self.gru(obs.unsqueeze(0), hidden)
+        return -(0.5 * obs[:, :1] + 0.15) + 0.0 * out[0, :, :1], hidden
+
+
 def write_policy(folder: Path, obs_size: int = 4, hidden: int = 8, bias: float = -0.2) -> Path:
     """Write exported/policy.pt and policy.json under folder; returns the policy.pt path."""
     out = folder / "exported"
