@@ -60,7 +60,7 @@ def test_oracle_bounds_the_others_on_each_motion_preset(tmp_path: Path, preset: 
 @pytest.mark.slow
 @pytest.mark.parametrize("preset", ["latency_20ms", "latency_100ms", "noisy", "dropout", "gust"])
 def test_oracle_bounds_the_others_under_each_disturbance(tmp_path: Path, preset: str) -> None:
-    assert_oracle_bounds(successes(tmp_path, ["eval.waves=[30deg]", f"+disturbance={preset}", "eval.obs_noise=true"]))
+    assert_oracle_bounds(successes(tmp_path, ["eval.waves=[30deg]", f"disturbance={preset}", "eval.obs_noise=true"]))
 
 
 @pytest.mark.slow
