@@ -12,12 +12,12 @@ from pathlib import Path
 import hydra
 from omegaconf import DictConfig
 
-from wavelander.config.compose import register_schemas
+from wavelander.config.compose import config_dir, register_schemas
 
 register_schemas()
 
 
-@hydra.main(config_path="pkg://wavelander.conf", config_name="config", version_base=None)
+@hydra.main(config_path=str(config_dir()), config_name="config", version_base=None)
 def job(cfg: DictConfig) -> None:
     """Run one cell; its failure is recorded in its folder and never stops the other jobs."""
     from wavelander.ablation.cell import run_cell

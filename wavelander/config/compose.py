@@ -24,8 +24,12 @@ GROUPS = ("wave", "vehicle", "reward", "curriculum", "ppo", "eval", "disturbance
 
 
 def config_dir() -> Path:
-    """The conf/ folder, found through the installed package so that a non-editable install works too."""
-    return Path(str(resources.files("wavelander.conf")))
+    """The conf/ folder: the installed package's wavelander.conf, or conf/ beside the package when Python imports
+    wavelander from a source checkout (the checkout's root first on sys.path, as `python -m` from there does)."""
+    try:
+        return Path(str(resources.files("wavelander.conf")))
+    except ModuleNotFoundError:
+        return Path(__file__).resolve().parents[2] / "conf"
 
 
 def register_schemas() -> None:
