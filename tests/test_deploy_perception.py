@@ -232,4 +232,6 @@ if __name__ == "__main__":
         "compare": compared_flights,
         "mavlink": mavlink_flight,
     }
-    print(json.dumps(modes[sys.argv[1]](*sys.argv[2:])))
+    print(json.dumps(modes[sys.argv[1]](*sys.argv[2:])), flush=True)
+    # Skip interpreter teardown: EGL's exit handlers intermittently segfault after the work is done.
+    os._exit(0)
