@@ -17,7 +17,7 @@ import pytest
 pytest.importorskip("pymavlink")
 torch = pytest.importorskip("torch")
 
-from test_eval_fixtures import SlowingDescent  # noqa: E402
+from test_eval_fixtures import SlowingDescent, save_policy  # noqa: E402
 
 from wavelander.config import compose  # noqa: E402
 from wavelander.config.deploy import DeployConfig  # noqa: E402
@@ -28,18 +28,7 @@ from wavelander.deploy.sim_endpoint import build_endpoint  # noqa: E402
 @pytest.fixture(scope="module")
 def policy_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     folder = tmp_path_factory.mktemp("policy") / "exported"
-    folder.mkdir()
-    torch.jit.script(SlowingDescent()).save(str(folder / "policy.pt"))
-    meta = {
-        "observation": ["h", "hdot", "tilt", "tilt_rate"],
-        "units": ["m", "m/s", "rad", "rad/s"],
-        "action_clip": 0.45,
-        "control_dt": 0.02,
-        "rnn_hidden_dim": 8,
-        "rnn_num_layers": 1,
-        "obs_size": 4,
-    }
-    (folder / "policy.json").write_text(json.dumps(meta))
+    save_policy(folder, SlowingDescent())
     return folder
 
 

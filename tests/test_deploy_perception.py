@@ -107,20 +107,9 @@ def test_estimator_error_bounds_on_rendered_frames():
 
 def save_descending_policy(folder) -> None:
     """An exported-format TorchScript GRU policy that descends and slows near the pad: v = -(0.5 h + 0.15)."""
-    import torch
-    from test_eval_fixtures import SlowingDescent
+    from test_eval_fixtures import SlowingDescent, save_policy
 
-    folder.mkdir(parents=True)
-    torch.jit.script(SlowingDescent()).save(str(folder / "policy.pt"))
-    meta = {
-        "observation": ["h", "hdot", "tilt", "tilt_rate"],
-        "action_clip": 0.45,
-        "control_dt": 0.02,
-        "rnn_hidden_dim": 8,
-        "rnn_num_layers": 1,
-        "obs_size": 4,
-    }
-    (folder / "policy.json").write_text(json.dumps(meta))
+    save_policy(folder, SlowingDescent())
 
 
 def rendered_flight(folder: str) -> dict:

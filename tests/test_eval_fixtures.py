@@ -36,11 +36,10 @@ class SlowingDescent(torch.nn.Module):
         return -(0.5 * obs[:, :1] + 0.15) + 0.0 * out[0, :, :1], hidden
 
 
-def write_policy(folder: Path, obs_size: int = 4, hidden: int = 8, bias: float = -0.2) -> Path:
-    """Write exported/policy.pt and policy.json under folder; returns the policy.pt path."""
-    out = folder / "exported"
+def save_policy(out: Path, module: torch.nn.Module, obs_size: int = 4, hidden: int = 8) -> Path:
+    """Script module into out/policy.pt with its policy.json; returns the policy.pt path."""
     out.mkdir(parents=True, exist_ok=True)
-    torch.jit.script(TinyPolicy(obs_size, hidden, bias=bias)).save(str(out / "policy.pt"))
+    torch.jit.script(module).save(str(out / "policy.pt"))
     meta = {
         "observation": ["h", "hdot", "tilt", "tilt_rate"][:obs_size] + [f"x{i}" for i in range(obs_size - 4)],
         "units": ["m", "m/s", "rad", "rad/s"],
@@ -55,3 +54,8 @@ def write_policy(folder: Path, obs_size: int = 4, hidden: int = 8, bias: float =
     }
     (out / "policy.json").write_text(json.dumps(meta))
     return out / "policy.pt"
+
+
+def write_policy(folder: Path, obs_size: int = 4, hidden: int = 8, bias: float = -0.2) -> Path:
+    """Write exported/policy.pt and policy.json under folder; returns the policy.pt path."""
+    return save_policy(folder / "exported", TinyPolicy(obs_size, hidden, bias=bias), obs_size, hidden)

@@ -41,6 +41,12 @@ def check_size(config: RootConfig, sweep: Sweep, yes: bool) -> None:
         )
 
 
+def eval_waves(config: RootConfig, sweep: Sweep) -> list[str]:
+    """Waves each cell is evaluated on: ablation.waves, else the wave the command gave, else 30/40/60 deg."""
+    given_wave = next((o.split("=", 1)[1] for o in sweep.fixed if o.startswith("wave=")), None)
+    return list(config.ablation.waves or ([given_wave] if given_wave else PAPER_BOUNDS))
+
+
 def describe(config: RootConfig, sweep: Sweep) -> None:
     """Print the cells and what each will run (for --dry-run)."""
     from rich.console import Console
@@ -49,8 +55,7 @@ def describe(config: RootConfig, sweep: Sweep) -> None:
     from wavelander.stages import stage_overrides
 
     console = Console()
-    given_wave = next((o.split("=", 1)[1] for o in sweep.fixed if o.startswith("wave=")), None)
-    waves = config.ablation.waves or ([given_wave] if given_wave else PAPER_BOUNDS)
+    waves = eval_waves(config, sweep)
     console.print(f"{len(sweep.cells)} cell(s); fixed: {' '.join(sweep.fixed) or '(none)'}")
     for cell in sweep.cells:
         train = compose(stage_overrides("train", [*sweep.fixed, *cell.overrides]))
@@ -63,8 +68,7 @@ def describe(config: RootConfig, sweep: Sweep) -> None:
 
 
 def _plan(config: RootConfig, ctx: RunContext, sweep: Sweep) -> dict:
-    given_wave = next((o.split("=", 1)[1] for o in sweep.fixed if o.startswith("wave=")), None)
-    waves = config.ablation.waves or ([given_wave] if given_wave else PAPER_BOUNDS)
+    waves = eval_waves(config, sweep)
     return {
         "fixed": list(sweep.fixed),
         "swept_keys": list(sweep.swept_keys),
