@@ -24,12 +24,12 @@ GROUPS = ("wave", "vehicle", "reward", "curriculum", "ppo", "eval", "disturbance
 
 
 def config_dir() -> Path:
-    """The conf/ folder: the installed package's wavelander.conf, or conf/ beside the package when Python imports
-    wavelander from a source checkout (the checkout's root first on sys.path, as `python -m` from there does)."""
-    try:
-        return Path(str(resources.files("wavelander.conf")))
-    except ModuleNotFoundError:
-        return Path(__file__).resolve().parents[2] / "conf"
+    """The conf/ folder: conf/ beside the package in a source checkout (so that each checkout, worktree included,
+    uses its own presets), else the installed package's wavelander.conf."""
+    beside = Path(__file__).resolve().parents[2] / "conf"
+    if (beside / "config.yaml").is_file():
+        return beside
+    return Path(str(resources.files("wavelander.conf")))
 
 
 def register_schemas() -> None:
