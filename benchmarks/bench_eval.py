@@ -60,8 +60,8 @@ def main() -> None:
 
     from wavelander.config import compose
     from wavelander.errors import CheckpointError
-    from wavelander.evaluation.stage import cell_configs, run_grid, summarise
-    from wavelander.policy import find_policy
+    from wavelander.evaluation.grid import cell_configs, run_grid, summarise
+    from wavelander.landing.policy import find_policy
 
     with tempfile.TemporaryDirectory() as tmp:
         try:

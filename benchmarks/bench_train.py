@@ -19,10 +19,10 @@ import torch
 from rsl_rl.runners import OnPolicyRunner
 
 from wavelander.config import compose
-from wavelander.run_context import resolve_device
-from wavelander.stages import stage_overrides
+from wavelander.runtime.registry import stage_overrides
+from wavelander.runtime.run_context import resolve_device
 from wavelander.training.env import LandingEnv
-from wavelander.training.stage import runner_config
+from wavelander.training.trainer import runner_config
 
 
 def env_steps_per_s(config, num_envs: int, device: str, steps: int = 200) -> float:

@@ -1,4 +1,5 @@
-"""The `wavelander` command: parse flags and Hydra overrides, compose the config, dispatch to a stage.
+"""The `wavelander` command (installed as wavelander.cli): parse flags and Hydra overrides, compose the config,
+dispatch to a stage.
 
 Heavy libraries (torch, MuJoCo, MLflow, Hydra) are imported inside the commands, so `--help` stays fast.
 """
@@ -46,7 +47,7 @@ def _guarded(action: Callable[[], None]) -> None:
 
 def _compose(stage: str, overrides: list[str]):
     from wavelander.config import compose
-    from wavelander.stages import stage_overrides
+    from wavelander.runtime.registry import stage_overrides
 
     full = stage_overrides(stage, overrides)
     return compose(full), full
@@ -66,7 +67,7 @@ def _dispatch(stage: str, overrides: list[str], dry_run: bool, **options) -> Non
         if dry_run:
             _print_config(config)
             return
-        from wavelander.stages import resolve, run_stage
+        from wavelander.runtime.registry import resolve, run_stage
 
         resolve(stage)
         run_dir = run_stage(stage, config, full, argv=sys.argv, **options)
@@ -136,10 +137,10 @@ def ablate(
     """Sweep config values in Hydra syntax (a=1,2 b=range(3) c=glob(*)); train, export and evaluate each cell."""
 
     def action() -> None:
-        from wavelander.ablation.stage import check_size, describe, sweep_dir
+        from wavelander.ablation.launch import check_size, describe, sweep_dir
         from wavelander.ablation.sweep import expand
         from wavelander.config import compose
-        from wavelander.stages import run_stage
+        from wavelander.runtime.registry import run_stage
 
         flags = {"seeds": seeds, "train_seeds": train_seeds, "launcher": launcher, "n_jobs": n_jobs}
         settings = [f"ablation.{k}={v}" for k, v in flags.items() if v is not None]
@@ -257,7 +258,7 @@ def ui(
         import os
         import subprocess
 
-        from wavelander.tracking import resolve_uri
+        from wavelander.runtime.tracking import resolve_uri
 
         config, _ = _compose("ui", overrides or [])
         uri = resolve_uri(config.tracking, config.output_dir)

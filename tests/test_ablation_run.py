@@ -7,8 +7,7 @@ from pathlib import Path
 
 from mlflow.tracking import MlflowClient
 from typer.testing import CliRunner
-
-from cli.main import app
+from wavelander.cli.main import app
 
 TINY = [
     "ppo.num_envs=32",

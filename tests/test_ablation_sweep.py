@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 from typer.testing import CliRunner
+from wavelander.cli.main import app
 
-from cli.main import app
 from wavelander.ablation.sweep import expand
 from wavelander.errors import ConfigError
 

@@ -6,8 +6,13 @@ import mujoco
 import numpy as np
 import torch
 
-from wavelander.attitude import normal_from_roll_pitch, quat_from_roll_pitch, roll_pitch_from_quat, tilt_from_quat
-from wavelander.observation import build_observation
+from wavelander.landing.attitude import (
+    normal_from_roll_pitch,
+    quat_from_roll_pitch,
+    roll_pitch_from_quat,
+    tilt_from_quat,
+)
+from wavelander.landing.observation import build_observation
 
 
 def test_roll_pitch_round_trip_through_the_papers_formulas() -> None:

@@ -10,18 +10,10 @@ import pytest
 
 from wavelander.config import compose
 from wavelander.config.baselines import OracleConfig, PredictiveConfig, WaitCalmConfig
-from wavelander.evaluation.baselines import (
-    Oracle,
-    PadFuture,
-    Predictive,
-    WaitCalm,
-    add_oracle_fraction,
-    first_calm_window,
-    plan_touchdown,
-    predict_tilt,
-    wait_calm_command,
-)
-from wavelander.wave import episode_rngs, rollout, sample_episode_params
+from wavelander.evaluation.strategies.oracle import Oracle, PadFuture, add_oracle_fraction, plan_touchdown
+from wavelander.evaluation.strategies.predictive import Predictive, first_calm_window, predict_tilt
+from wavelander.evaluation.strategies.wait_calm import WaitCalm, wait_calm_command
+from wavelander.motion.multisine import episode_rngs, rollout, sample_episode_params
 
 LIMIT = 0.45
 TAU = 0.2

@@ -9,15 +9,14 @@ from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
-
-from cli.main import app
+from wavelander.cli.main import app
 
 runner = CliRunner()
 
 
 def test_help_is_fast_and_imports_no_heavy_library() -> None:
     code = (
-        "import sys; from typer.testing import CliRunner; from cli.main import app; "
+        "import sys; from typer.testing import CliRunner; from wavelander.cli.main import app; "
         "result = CliRunner().invoke(app, ['--help']); assert result.exit_code == 0, result.output; "
         "heavy = [m for m in ('torch', 'mujoco', 'mlflow', 'hydra') if m in sys.modules]; "
         "assert not heavy, heavy"
@@ -79,7 +78,7 @@ def test_waves_for_a_seed_are_reproducible(tmp_path: Path, isolated: list[str]) 
 
 
 def test_every_registered_stage_is_built() -> None:
-    from wavelander.stages import STAGES, resolve
+    from wavelander.runtime.registry import STAGES, resolve
 
     for name in STAGES:
         assert callable(resolve(name)), name

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from wavelander.config.deploy import DeployConfig, PadTag
-from wavelander.deploy.mavlink_node import Telemetry
 from wavelander.deploy.tags import tag_image
+from wavelander.deploy.telemetry import Telemetry
 from wavelander.errors import WavelanderError
 
 pytest.importorskip("pupil_apriltags")

@@ -21,7 +21,7 @@ from test_eval_fixtures import SlowingDescent, save_policy  # noqa: E402
 
 from wavelander.config import compose  # noqa: E402
 from wavelander.config.deploy import DeployConfig  # noqa: E402
-from wavelander.deploy.mavlink_node import build_node  # noqa: E402
+from wavelander.deploy.node import build_node  # noqa: E402
 from wavelander.deploy.sim_endpoint import build_endpoint  # noqa: E402
 
 
@@ -137,7 +137,7 @@ def test_endpoint_accepts_only_the_velocity_mask_and_holds_after_the_setpoint_ti
     vehicle holds once the stream stops for longer than the time-out."""
     import time
 
-    from wavelander.deploy.mavlink_node import VELOCITY_ONLY_MASK, open_connection
+    from wavelander.deploy.mavlink import VELOCITY_ONLY_MASK, open_connection
 
     config = compose(["wave.tilt_bound_deg=2", "wave.heave_bound_m=0.02", f"output_dir={tmp_path}"])
     config.deploy = DeployConfig()
@@ -175,7 +175,7 @@ def test_sim_mavlink_stage_with_node_writes_results_and_logs_to_mlflow(policy_di
     import mlflow
 
     from wavelander.deploy.sim_endpoint import sim_mavlink
-    from wavelander.run_context import run_context
+    from wavelander.runtime.run_context import run_context
 
     config = compose(["wave.tilt_bound_deg=2", "wave.heave_bound_m=0.02", *isolated])
     config.deploy = DeployConfig(policy=str(policy_dir))

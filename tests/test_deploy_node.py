@@ -5,12 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from wavelander.attitude import quat_from_roll_pitch, tilt_from_quat
 from wavelander.config.deploy import DeployConfig
 from wavelander.config.vehicle import VehicleConfig
+from wavelander.deploy.commander import Commander, guard_setpoint
 from wavelander.deploy.estimator import DOWNWARD_CAMERA, R_TAG_PAD, Extrinsics, PadFilter, pad_geometry, tag_in_body
 from wavelander.deploy.frames import euler_to_mat, quat_to_mat
-from wavelander.deploy.mavlink_node import Commander, Telemetry, guard_setpoint
+from wavelander.deploy.telemetry import Telemetry
+from wavelander.landing.attitude import quat_from_roll_pitch, tilt_from_quat
 
 DT = 0.02
 GEAR = np.array([0.0, 0.0, -0.05])
@@ -161,7 +162,7 @@ def test_climb_failsafe_is_bounded_then_holds():
 
 def test_telemetry_reads_mavlink_messages_into_enu_and_ignores_a_ground_start():
     pytest.importorskip("pymavlink")
-    from wavelander.deploy.mavlink_node import encode_landing_target, open_connection
+    from wavelander.deploy.mavlink import encode_landing_target, open_connection
 
     mav = open_connection("udpout:127.0.0.1:9", 1, 1).mav  # encoding only: nothing is sent
     tel = Telemetry()
@@ -239,7 +240,7 @@ class FakeLink:
 
 
 def fake_node(script):
-    from wavelander.deploy.mavlink_node import OffboardNode
+    from wavelander.deploy.node import OffboardNode
 
     commander, _ = make_commander(max_duration_s=3.0)
     link = FakeLink(script)

@@ -47,13 +47,13 @@ def test_generated_bitmap_decodes_as_its_id_with_no_bit_errors(tag_id):
 
 def rendered_errors() -> list[dict]:
     """Render each case from the onboard camera, estimate, and compare with the truth (child process only)."""
-    from wavelander.attitude import quat_from_roll_pitch, tilt_from_quat
     from wavelander.config import compose
     from wavelander.config.deploy import DeployConfig
     from wavelander.deploy.estimator import pad_geometry
     from wavelander.deploy.frames import euler_to_mat, quat_to_mat
     from wavelander.deploy.perception import TagDetector, extrinsics
     from wavelander.deploy.render import RenderScene
+    from wavelander.landing.attitude import quat_from_roll_pitch, tilt_from_quat
     from wavelander.sim.vehicle import load_vehicle
 
     config = compose([])
@@ -121,7 +121,7 @@ def rendered_flight(folder: str) -> dict:
 
     from wavelander.config import compose
     from wavelander.config.deploy import DeployConfig
-    from wavelander.deploy.render import render
+    from wavelander.stages import render
 
     config = compose(["wave.tilt_bound_deg=2", "wave.heave_bound_m=0.02", "eval.init_height_max=1.0"])
     config.deploy = DeployConfig(policy=str(Path(folder) / "exported"))
@@ -131,7 +131,7 @@ def rendered_flight(folder: str) -> dict:
         log_metrics=lambda *a, **k: None,
         log_artifact=lambda *a, **k: None,
     )
-    render(config, ctx, episodes=1, perception="apriltag")
+    render.run(config, ctx, episodes=1, perception="apriltag")
     return json.loads((Path(folder) / "render.json").read_text())
 
 
@@ -145,7 +145,7 @@ def compared_flights(folder: str) -> list[dict]:
 
     from wavelander.config import compose
     from wavelander.config.deploy import DeployConfig
-    from wavelander.deploy.compare import eval_perception
+    from wavelander.stages import eval_perception
 
     config = compose(["wave=30deg"])
     config.deploy = DeployConfig(policy=str(Path(folder) / "exported"))
@@ -155,7 +155,7 @@ def compared_flights(folder: str) -> list[dict]:
         log_metrics=lambda *a, **k: None,
         log_artifact=lambda *a, **k: None,
     )
-    eval_perception(config, ctx, seeds=1)
+    eval_perception.run(config, ctx, seeds=1)
     with (Path(folder) / "perception.csv").open() as f:
         return list(csv.DictReader(f))
 

@@ -132,7 +132,7 @@ def test_seeded_envs_replay_exactly_and_seeds_differ() -> None:
 
 
 def _true_tilt(env: LandingEnv) -> torch.Tensor:
-    from wavelander.attitude import quat_from_roll_pitch, tilt_from_quat
+    from wavelander.landing.attitude import quat_from_roll_pitch, tilt_from_quat
 
     return tilt_from_quat(quat_from_roll_pitch(env.wave_state.pose[:, 1], env.wave_state.pose[:, 2]))
 

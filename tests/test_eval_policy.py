@@ -12,7 +12,7 @@ import pytest
 from test_eval_fixtures import write_policy
 
 from wavelander.errors import CheckpointError
-from wavelander.policy import load_policy
+from wavelander.landing.policy import load_policy
 
 
 def test_loads_from_the_file_its_folder_or_the_run_folder(tmp_path: Path) -> None:

@@ -9,6 +9,7 @@ import pytest
 from test_eval_fixtures import write_policy
 
 from wavelander.config import compose
+from wavelander.evaluation.grid import cell_configs, run_grid
 from wavelander.evaluation.protocol import (
     EpisodeSpec,
     Trace,
@@ -17,10 +18,9 @@ from wavelander.evaluation.protocol import (
     simulate,
     wave_track,
 )
-from wavelander.evaluation.stage import cell_configs, run_grid
 from wavelander.evaluation.strategies import STRATEGIES, Strategy
+from wavelander.motion.multisine import episode_rngs, rollout, sample_episode_params
 from wavelander.sim.vehicle import load_vehicle
-from wavelander.wave import episode_rngs, rollout, sample_episode_params
 
 
 def _run(overrides: list[str], strategy: str = "constant", seeds: int = 4, **kwargs):

@@ -9,12 +9,12 @@ from pathlib import Path
 import pytest
 from test_eval_fixtures import write_policy
 from typer.testing import CliRunner
+from wavelander.cli.main import app
 
-import wavelander.evaluation.stage as stage
-from cli.main import app
+import wavelander.evaluation.grid as grid
 from wavelander.config import compose
 from wavelander.errors import ConfigError
-from wavelander.stages import run_stage
+from wavelander.runtime.registry import run_stage
 
 runner = CliRunner()
 
@@ -59,7 +59,7 @@ def test_paper_grid_writes_table_figures_and_logs_to_mlflow(tmp_path: Path, isol
 
 def test_listed_presets_keep_the_runs_other_overrides() -> None:
     overrides = ["eval=paper", "vehicle=x2", "vehicle.lateral_kp=2.5", "wave.ou_sigma_max=0.03"]
-    vehicles, waves = stage.cell_configs(compose(overrides), overrides)
+    vehicles, waves = grid.cell_configs(compose(overrides), overrides)
     assert [v.name for v in vehicles] == ["cf2", "x2"] and all(v.lateral_kp == 2.5 for v in vehicles)
     assert [w.name for w in waves] == ["30deg", "40deg", "60deg"] and all(w.ou_sigma_max == 0.03 for w in waves)
     assert [w.tilt_bound_deg for w in waves] == [30.0, 40.0, 60.0]
@@ -68,14 +68,14 @@ def test_listed_presets_keep_the_runs_other_overrides() -> None:
 def test_unknown_strategy_is_refused_before_any_episode(tmp_path: Path) -> None:
     config = compose(["eval.strategies=[constant,magic]", "eval.seeds=1"])
     with pytest.raises(ConfigError, match="unknown strategy 'magic'"):
-        stage.run_grid(config, [config.vehicle], [config.wave], tmp_path)
+        grid.run_grid(config, [config.vehicle], [config.wave], tmp_path)
     assert not (tmp_path / "episodes.csv").exists()
 
 
 def test_an_interrupted_grid_keeps_its_finished_episodes(
     tmp_path: Path, isolated: list[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    real = stage.simulate
+    real = grid.simulate
 
     def interrupted(specs, config, vehicle, vehicle_cfg, tracks, starts, shared, on_finish, *rest):
         def finish_then_stop(rows: list[dict]) -> None:
@@ -84,7 +84,7 @@ def test_an_interrupted_grid_keeps_its_finished_episodes(
 
         real(specs, config, vehicle, vehicle_cfg, tracks, starts, shared, finish_then_stop, *rest)
 
-    monkeypatch.setattr(stage, "simulate", interrupted)
+    monkeypatch.setattr(grid, "simulate", interrupted)
     overrides = [*isolated, "eval.strategies=[constant]", "eval.seeds=3"]
     with pytest.raises(KeyboardInterrupt):
         run_stage("evaluate", compose(overrides), overrides)

@@ -9,9 +9,9 @@ import pytest
 from wavelander.config import compose
 from wavelander.config.compose import available_options
 from wavelander.config.deck import SeaStateConfig
-from wavelander.platform_motion import platform_motion
-from wavelander.sea_spectrum import SEA_STATES, deck_components, deck_pose
-from wavelander.wave import episode_rngs, rollout, sample_episode_params
+from wavelander.motion.multisine import episode_rngs, rollout, sample_episode_params
+from wavelander.motion.platform import platform_motion
+from wavelander.motion.spectrum import SEA_STATES, deck_components, deck_pose
 
 NEW_PRESETS = ("ship_ss3", "ship_ss4", "ship_ss5", "ship_ss6", "ship_ss5_resonant", "growing_sea", "out_of_band")
 STEPS = 1500

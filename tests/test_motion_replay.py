@@ -11,9 +11,9 @@ import pytest
 from wavelander.config import compose
 from wavelander.config.deck import ReplayConfig
 from wavelander.errors import ConfigError
-from wavelander.motion_replay import replay_pose
-from wavelander.platform_motion import platform_motion
-from wavelander.wave import episode_rngs
+from wavelander.motion.multisine import episode_rngs
+from wavelander.motion.platform import platform_motion
+from wavelander.motion.replay import replay_pose
 
 RATE = 200.0
 F_ROLL, F_HEAVE = 0.3, 0.2

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -14,11 +16,27 @@ ROOT = Path(__file__).resolve().parents[1]
 def test_every_source_package_is_declared_for_the_wheel() -> None:
     tomllib = pytest.importorskip("tomllib")
     declared = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
-    found = {"wavelander.conf"}
-    for top in ("wavelander", "cli"):
-        for init in (ROOT / top).rglob("__init__.py"):
-            found.add(".".join(init.parent.relative_to(ROOT).parts))
+    found = {"wavelander.conf", "wavelander.cli"}
+    for init in (ROOT / "wavelander").rglob("__init__.py"):
+        found.add(".".join(init.parent.relative_to(ROOT).parts))
     assert found == declared
+
+
+def test_the_wheel_installs_one_top_level_package_and_its_console_script_inside_it() -> None:
+    tomllib = pytest.importorskip("tomllib")
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    setuptools = project["tool"]["setuptools"]
+    assert {name.split(".")[0] for name in setuptools["packages"]} == {"wavelander"}
+    assert setuptools["package-dir"] == {"wavelander.conf": "conf", "wavelander.cli": "cli"}
+    assert project["project"]["scripts"]["wavelander"] == "wavelander.cli.main:main"
+
+
+def test_python_dash_m_wavelander_prints_the_help() -> None:
+    result = subprocess.run(
+        [sys.executable, "-m", "wavelander", "--help"], cwd=ROOT, capture_output=True, text=True, timeout=120
+    )
+    assert result.returncode == 0, result.stderr
+    assert "Usage:" in result.stdout and "reproduce" in result.stdout
 
 
 def test_configs_are_found_through_the_package() -> None:

@@ -7,9 +7,9 @@ from pathlib import Path
 
 from test_eval_fixtures import write_policy
 from typer.testing import CliRunner
+from wavelander.cli.main import app
 
-from cli.main import app
-from wavelander.reproduce import PAPER_TABLE, comparison
+from wavelander.evaluation.reproduction import PAPER_TABLE, comparison
 
 
 def _summary(ours: float, base: float, p: float) -> dict:

@@ -10,7 +10,7 @@ from mlflow.tracking import MlflowClient
 
 from wavelander.config import compose
 from wavelander.errors import TrackingError
-from wavelander.run_context import run_context
+from wavelander.runtime.run_context import run_context
 
 
 def _client(tmp_path: Path) -> MlflowClient:

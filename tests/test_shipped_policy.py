@@ -8,9 +8,9 @@ import numpy as np
 import onnxruntime
 import torch
 
-from wavelander.observation import OBSERVATION_NAMES
+from wavelander.landing.observation import OBSERVATION_NAMES
+from wavelander.landing.policy import load_policy
 from wavelander.policies import shipped_policy
-from wavelander.policy import load_policy
 
 
 def test_shipped_files_load_and_match_their_metadata() -> None:

@@ -6,8 +6,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from wavelander.attitude import quat_from_roll_pitch
 from wavelander.config import compose
+from wavelander.landing.attitude import quat_from_roll_pitch
 from wavelander.sim.contact import sphere_contacts
 from wavelander.sim.rotation import quat_to_mat
 from wavelander.sim.scene import BatchScene, contact_scene

@@ -12,7 +12,7 @@ import json
 import pytest
 
 from wavelander.config import compose
-from wavelander.stages import run_stage, stage_overrides
+from wavelander.runtime.registry import run_stage, stage_overrides
 
 
 @pytest.mark.slow

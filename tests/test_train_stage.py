@@ -9,13 +9,13 @@ import pytest
 import torch
 from mlflow.tracking import MlflowClient
 from typer.testing import CliRunner
+from wavelander.cli.main import app
 
-from cli.main import app
 from wavelander.config import compose
 from wavelander.errors import CheckpointError
-from wavelander.stages import run_stage, stage_overrides
+from wavelander.runtime.registry import run_stage, stage_overrides
 from wavelander.training.checkpoint import load_checkpoint, periodic_checkpoints
-from wavelander.training.stage import Trainer
+from wavelander.training.trainer import Trainer
 
 TINY = [
     "ppo.num_envs=32",

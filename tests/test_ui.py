@@ -20,7 +20,7 @@ def _free_port() -> int:
 
 def test_ui_serves_the_runs_store(tmp_path: Path) -> None:
     port = _free_port()
-    command = [sys.executable, "-c", "from cli.main import main; main()", "ui", f"output_dir={tmp_path}"]
+    command = [sys.executable, "-c", "from wavelander.cli.main import main; main()", "ui", f"output_dir={tmp_path}"]
     server = subprocess.Popen(
         [*command, "--port", str(port)], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True
     )

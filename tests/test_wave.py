@@ -9,7 +9,7 @@ import pytest
 import torch
 
 from wavelander.config import compose
-from wavelander.wave import (
+from wavelander.motion.multisine import (
     episode_rngs,
     initial_state,
     multisine,

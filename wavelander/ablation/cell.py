@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from wavelander.config.compose import compose
-from wavelander.stages import run_stage, stage_overrides
+from wavelander.runtime.registry import run_stage, stage_overrides
 
 PLAN = "cells.json"
 """File in the sweep folder that lists the fixed overrides, the cells and the evaluation settings."""
@@ -62,7 +62,7 @@ def run_cell(sweep_dir: Path, index: int, parent_run_id: str | None, threads: in
     base = [*plan["fixed"], *cell["overrides"], *where]
     result: dict[str, Any] = {"index": index, "overrides": cell["overrides"], "runs": []}
     try:
-        from wavelander.run_context import run_context
+        from wavelander.runtime.run_context import run_context
 
         with run_context(
             compose(base), "ablate-cell", cell["overrides"], parent_run_id=parent_run_id, run_dir=cell_dir

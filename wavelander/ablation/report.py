@@ -11,7 +11,7 @@ from rich.table import Table
 
 from wavelander.ablation.cell import read_result
 from wavelander.evaluation.metrics import mcnemar_exact, wilson_interval
-from wavelander.run_context import RunContext
+from wavelander.runtime.run_context import RunContext
 
 
 def _episodes(result: dict[str, Any]) -> dict[tuple[str, str, int, int], tuple[bool, float]]:

@@ -1,6 +1,6 @@
 """Schema of the generalisation deck motions: ship-like spectral motion and recorded-motion replay.
 
-Neither is used in training; both are only read when wave.kind selects them (wavelander.platform_motion).
+Neither is used in training; both are only read when wave.kind selects them (wavelander.motion.platform).
 """
 
 from __future__ import annotations
@@ -15,11 +15,11 @@ class SeaStateConfig:
     """Ship-like deck motion from a wave spectrum through vessel response filters (wave.kind=spectrum).
 
     Full-scale numbers (sea state table, vessel periods) are Froude-scaled to the pad: lengths x froude_scale,
-    times x sqrt(froude_scale), angles unchanged (wavelander.sea_spectrum names the sources).
+    times x sqrt(froude_scale), angles unchanged (wavelander.motion.spectrum names the sources).
     """
 
     sea_state: int = bounded(4, ge=3, le=6)
-    """WMO / Douglas sea state: sets the significant wave height and the modal period (wavelander.sea_spectrum)."""
+    """WMO / Douglas sea state: sets the significant wave height and the modal period (wavelander.motion.spectrum)."""
     grow_to_sea_state: int = bounded(0, ge=0, le=6)
     """0: a steady sea. 3-6: the sea grows from sea_state to this one over growth_s (a variance-preserving
     cross-fade of the two seas, so the spectrum at time t is (1 - r) S_start + r S_end with r = t / growth_s)."""

@@ -15,8 +15,8 @@ from collections.abc import Callable, Iterator
 import numpy as np
 
 from wavelander.config.deploy import DeployConfig
-from wavelander.deploy.mavlink_node import Telemetry
 from wavelander.deploy.perception import Intrinsics, TagDetector, extrinsics
+from wavelander.deploy.telemetry import Telemetry
 from wavelander.errors import WavelanderError
 
 

@@ -1,20 +1,8 @@
-"""Stage `eval-perception`: the same paired episodes flown by the deploy decision core twice, once on the
-simulator's tag pose and once on the AprilTag estimate from rendered onboard frames, side by side.
-
-Both columns use the in-process loop (wavelander.deploy.loop), so the difference between them is the perception
-alone; episode i takes the evaluation's initial state and pad motion of seed i (paired with `wavelander eval`).
-"""
+"""The perception comparison's columns and summary (stage `eval-perception`: wavelander.stages.eval_perception)."""
 
 from __future__ import annotations
 
-import csv
-import json
-from typing import Any
-
 import numpy as np
-from rich.table import Table
-
-from wavelander.config import RootConfig
 
 FIELDS = (
     "seed",
@@ -30,61 +18,6 @@ FIELDS = (
     "h_error_mean",
 )
 """Columns of perception.csv."""
-
-
-def eval_perception(config: RootConfig, ctx: Any, seeds: int = 10) -> None:
-    """Fly seeds 0..N-1 with perception=state and perception=apriltag; write perception.csv and a summary."""
-    from wavelander.deploy.loop import fly_in_process, true_tag
-    from wavelander.deploy.mavlink_node import build_commander
-    from wavelander.deploy.plant import CascadePlant
-    from wavelander.deploy.sim_endpoint import RenderedTag
-    from wavelander.evaluation.protocol import initial_conditions
-
-    commander = build_commander(config, ctx.console.print)
-    starts = initial_conditions(config, seeds)
-    rendered = RenderedTag(config)
-    rows = []
-    try:
-        for perception, measure in (("state", true_tag), ("apriltag", rendered)):
-            for seed in range(seeds):
-                h0, x0, y0 = starts[seed]
-                plant = CascadePlant(config, h0, (x0, y0), seed, config.eval.time_limit_s)
-                commander.reset()
-                result = fly_in_process(plant, commander, config.deploy.tag_period_s, config.eval.time_limit_s, measure)
-                td = result.touchdown or {}
-                rows.append(
-                    {
-                        "seed": seed,
-                        "perception": perception,
-                        "landed": bool(td),
-                        "success": bool(td.get("success")),
-                        "theta_td": td.get("theta_td", np.nan),
-                        "impact_speed": td.get("impact_speed", np.nan),
-                        "lateral_offset": td.get("lateral_offset", np.nan),
-                        "time_to_touchdown": td.get("time_to_touchdown", np.nan),
-                        "tag_misses": result.tag_misses,
-                        "failsafe_ticks": result.failsafe_ticks,
-                        "h_error_mean": float(np.mean(result.tag_errors)) if result.tag_errors else np.nan,
-                    }
-                )
-    finally:
-        rendered.close()
-    path = ctx.run_dir / "perception.csv"
-    with path.open("w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=FIELDS)
-        writer.writeheader()
-        writer.writerows(rows)
-    summary = {p: summarise([r for r in rows if r["perception"] == p]) for p in ("state", "apriltag")}
-    (ctx.run_dir / "perception.json").write_text(json.dumps(summary, indent=2))
-    table = Table(title=f"{config.vehicle.name}, wave={config.wave.name}, {seeds} paired seeds: tag pose source")
-    for column in ("perception", *next(iter(summary.values())).keys()):
-        table.add_column(column, justify="right")
-    for perception, values in summary.items():
-        table.add_row(perception, *(f"{v:.3f}" for v in values.values()))
-    ctx.console.print(table)
-    ctx.log_metrics({f"{p}_{k}": v for p, values in summary.items() for k, v in values.items()})
-    ctx.log_artifact(path)
-    ctx.log_artifact(ctx.run_dir / "perception.json")
 
 
 def summarise(rows: list[dict]) -> dict[str, float]:

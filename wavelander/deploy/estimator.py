@@ -18,8 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wavelander.attitude import quat_from_roll_pitch, roll_pitch_from_quat
 from wavelander.deploy.frames import mat_to_quat
+from wavelander.landing.attitude import quat_from_roll_pitch, roll_pitch_from_quat
 
 
 @dataclass(frozen=True)

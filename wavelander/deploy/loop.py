@@ -11,9 +11,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from wavelander.deploy.commander import Commander, guard_setpoint
 from wavelander.deploy.frames import ned_to_enu
-from wavelander.deploy.mavlink_node import Commander, Telemetry, guard_setpoint
 from wavelander.deploy.plant import Plant
+from wavelander.deploy.telemetry import Telemetry
 
 PERCEPTIONS = ("state", "apriltag")
 

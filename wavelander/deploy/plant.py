@@ -13,16 +13,16 @@ from typing import Protocol
 
 import numpy as np
 
-from wavelander.attitude import quat_from_roll_pitch, tilt_from_quat
 from wavelander.config import RootConfig
 from wavelander.control.cascade import Gains, attitude_torque, desired_acceleration, desired_rotation, limit_tilt, mix
 from wavelander.evaluation.protocol import gear_kinematics
-from wavelander.platform_motion import platform_motion
+from wavelander.landing.attitude import quat_from_roll_pitch, tilt_from_quat
+from wavelander.motion.multisine import episode_rngs
+from wavelander.motion.platform import platform_motion
 from wavelander.sim.contact import sphere_contacts
 from wavelander.sim.rotation import quat_to_mat
 from wavelander.sim.scene import BatchScene
 from wavelander.sim.vehicle import load_vehicle
-from wavelander.wave import episode_rngs
 
 
 class Plant(Protocol):

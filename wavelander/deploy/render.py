@@ -7,10 +7,8 @@ MUJOCO_GL=egl (or osmesa) in the environment before MuJoCo is first imported; `m
 
 from __future__ import annotations
 
-import json
 import os
 from pathlib import Path
-from typing import Any
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
@@ -164,95 +162,3 @@ class VideoWriter:
 
     def close(self) -> None:
         self.writer.close()
-
-
-def render(
-    config: RootConfig,
-    ctx: Any,
-    episodes: int = 1,
-    perception: str = "state",
-    fps: int = 25,
-    width: int = 320,
-    height: int = 240,
-) -> None:
-    """Stage `render`: fly the first K episodes of the evaluation (seed i: its pad motion and initial state) with
-    the exported policy in-process and write render.mp4 (chase camera | onboard camera) plus render.json, both
-    logged to MLflow.
-
-    perception='state' feeds the node the simulator's tag pose; 'apriltag' feeds it the detector's estimate from
-    the rendered onboard frames, closing the loop through images.
-    """
-    from wavelander.deploy.loop import PERCEPTIONS, fly_in_process, true_tag
-    from wavelander.deploy.mavlink_node import build_commander
-    from wavelander.deploy.plant import CascadePlant
-    from wavelander.deploy.sim_endpoint import RenderedTag
-    from wavelander.evaluation.protocol import initial_conditions
-
-    if perception not in PERCEPTIONS:
-        raise WavelanderError(f"unknown perception '{perception}'", fix=f"use one of {', '.join(PERCEPTIONS)}")
-    cfg = config.deploy
-    scene = RenderScene(config, width, height)
-    commander = build_commander(config, ctx.console.print)
-    video_path = ctx.run_dir / "render.mp4"
-    video = VideoWriter(video_path, 2 * width, height, fps)
-
-    def show(plant: CascadePlant) -> None:
-        position, _, rotation, _ = plant.vehicle()
-        scene.show(position, rotation, *plant.pad())
-
-    measure = true_tag if perception == "state" else RenderedTag(config)
-
-    rows = []
-    try:
-        for episode, (h0, x0, y0) in enumerate(initial_conditions(config, episodes)):
-            plant = CascadePlant(config, h0, (x0, y0), episode, config.eval.time_limit_s)
-            per_frame = max(1, round(1.0 / fps / plant.dt))
-
-            def frame(plant: CascadePlant, step: int, per_frame: int = per_frame) -> None:
-                if step % per_frame == 0:
-                    show(plant)
-                    video.add(np.hstack([scene.render("chase"), scene.render("onboard")]))
-
-            commander.reset()
-            result = fly_in_process(plant, commander, cfg.tag_period_s, config.eval.time_limit_s, measure, frame)
-            errors = np.asarray(result.tag_errors)
-            rows.append(
-                {
-                    "episode": episode,
-                    "touchdown": result.touchdown,
-                    "policy_ticks": result.policy_ticks,
-                    "failsafe_ticks": result.failsafe_ticks,
-                    "tag_misses": result.tag_misses,
-                    "h_error_mean": float(errors.mean()) if errors.size else None,
-                    "h_error_max": float(errors.max()) if errors.size else None,
-                }
-            )
-            td = result.touchdown
-            ctx.console.print(
-                f"episode {episode}: "
-                + (
-                    "no touchdown"
-                    if td is None
-                    else f"theta_td {td['theta_td']:.3f} rad, impact {td['impact_speed']:.2f} m/s"
-                )
-                + f", {result.tag_misses} tag misses"
-            )
-    finally:
-        video.close()
-        scene.close()
-        if isinstance(measure, RenderedTag):
-            measure.close()
-    summary = {"perception": perception, "frames": video.frames, "fps": fps, "episodes": rows}
-    (ctx.run_dir / "render.json").write_text(json.dumps(summary, indent=2))
-    landed = [r["touchdown"] for r in rows if r["touchdown"] is not None]
-    ctx.log_metrics(
-        {
-            "episodes": float(episodes),
-            "landed": float(len(landed)),
-            "success": float(sum(td["success"] for td in landed)),
-            "frames": float(video.frames),
-        }
-    )
-    ctx.log_artifact(video_path)
-    ctx.log_artifact(ctx.run_dir / "render.json")
-    ctx.console.print(f"video: {video_path} ({video.frames} frames)")

@@ -20,8 +20,9 @@ from typing import Any
 
 import numpy as np
 
+from wavelander.deploy.commander import Commander, Decision, guard_setpoint
 from wavelander.deploy.frames import ned_to_enu, quat_to_mat
-from wavelander.deploy.mavlink_node import Commander, Decision, Telemetry, guard_setpoint
+from wavelander.deploy.telemetry import Telemetry
 from wavelander.errors import WavelanderError
 
 
@@ -103,10 +104,3 @@ def run(commander: Commander, topics: dict[str, str] | None = None) -> None:  # 
     finally:
         node.destroy_node()
         rclpy.shutdown()
-
-
-def fly_ros2(config: Any, ctx: Any) -> None:  # pragma: no cover - needs ROS 2
-    """Stage `fly-ros2`: the landing node over ROS 2 / MAVROS with the policy and settings of config.deploy."""
-    from wavelander.deploy.mavlink_node import build_commander
-
-    run(build_commander(config, ctx.console.print))

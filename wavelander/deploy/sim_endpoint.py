@@ -27,7 +27,7 @@ from wavelander.config import RootConfig
 from wavelander.config.deploy import MavlinkSimConfig
 from wavelander.deploy.frames import enu_to_ned, flu_to_frd, mat_to_quat, ned_to_enu, quat_enu_to_attitude
 from wavelander.deploy.loop import true_tag
-from wavelander.deploy.mavlink_node import (
+from wavelander.deploy.mavlink import (
     ARDUCOPTER_GUIDED,
     MAV_AUTOPILOT_ARDUPILOTMEGA,
     MAV_AUTOPILOT_PX4,
@@ -329,7 +329,7 @@ def sim_mavlink(
         f"posing as {config.deploy.sim.autopilot} on {config.deploy.sim.connect}"
     )
     if with_node:
-        from wavelander.deploy.mavlink_node import build_node, write_flight
+        from wavelander.deploy.node import build_node, write_flight
 
         holder: dict[str, EndpointReport] = {}
         stop = threading.Event()

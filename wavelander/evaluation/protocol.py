@@ -15,13 +15,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from wavelander.attitude import quat_from_roll_pitch, tilt_from_quat
 from wavelander.config import RootConfig
 from wavelander.config.vehicle import VehicleConfig
 from wavelander.config.wave import WaveConfig
 from wavelander.control.cascade import CascadedController, Gains
 from wavelander.errors import ConfigError
-from wavelander.evaluation.baselines import PadFuture
 from wavelander.evaluation.disturbances import (
     ObservationChannel,
     disturbance_rng,
@@ -31,13 +29,15 @@ from wavelander.evaluation.disturbances import (
     scaled_vehicle,
 )
 from wavelander.evaluation.strategies import STRATEGIES, Strategy
-from wavelander.observation import build_observation
-from wavelander.platform_motion import platform_motion
+from wavelander.evaluation.strategies.oracle import PadFuture
+from wavelander.landing.attitude import quat_from_roll_pitch, tilt_from_quat
+from wavelander.landing.observation import build_observation
+from wavelander.motion.multisine import episode_rngs
+from wavelander.motion.platform import platform_motion
 from wavelander.sim.contact import sphere_contacts
 from wavelander.sim.rotation import cross, mat_vec, quat_to_mat
 from wavelander.sim.scene import BatchScene
 from wavelander.sim.vehicle import Vehicle
-from wavelander.wave import episode_rngs
 
 EPISODE_FIELDS = (
     "vehicle",

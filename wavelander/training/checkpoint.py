@@ -65,7 +65,7 @@ def _run_dir_of(source: str, config: RootConfig) -> Path:
         return path
     from mlflow.tracking import MlflowClient
 
-    from wavelander.tracking import resolve_uri
+    from wavelander.runtime.tracking import resolve_uri
 
     try:
         run = MlflowClient(tracking_uri=resolve_uri(config.tracking, config.output_dir)).get_run(source)

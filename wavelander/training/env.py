@@ -36,10 +36,10 @@ import torch
 from rsl_rl.env import VecEnv
 from tensordict import TensorDict
 
-from wavelander import wave
-from wavelander.attitude import quat_from_roll_pitch, tilt_from_quat
 from wavelander.config.root import RootConfig
-from wavelander.observation import OBSERVATION_SIZE, build_observation
+from wavelander.landing.attitude import quat_from_roll_pitch, tilt_from_quat
+from wavelander.landing.observation import OBSERVATION_SIZE, build_observation
+from wavelander.motion import multisine
 from wavelander.training.reward import TERMS, reward_terms
 
 SUCCESS_TILT = 0.10
@@ -80,9 +80,9 @@ class LandingEnv(VecEnv):
         self.heave_rate = torch.zeros(n, device=device)
         self.previous_tilt = torch.zeros(n, device=device)
         self.episode_sums = {term: torch.zeros(n, device=device) for term in TERMS}
-        params = wave.sample_params(config.wave, self.rng, n, tilt_scale).to_torch(device)
+        params = multisine.sample_params(config.wave, self.rng, n, tilt_scale).to_torch(device)
         self.wave_params = params
-        self.wave_state = wave.initial_state(params)
+        self.wave_state = multisine.initial_state(params)
         self._reset(torch.arange(n, device=device))
         self._obs = self._observe(self._clean_observation()[3])
 
@@ -135,7 +135,7 @@ class LandingEnv(VecEnv):
         for _ in range(self.wave_steps):
             before = self.wave_state.pose[:, 0]
             eps = torch.randn(self.num_envs, 3, device=self.device, generator=self.generator)
-            self.wave_state = wave.step(self.wave_params, self.wave_state, eps)
+            self.wave_state = multisine.step(self.wave_params, self.wave_state, eps)
         self.heave_rate = (self.wave_state.pose[:, 0] - before) / self.wave_params.dt
 
     def _clean_observation(self) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
@@ -194,8 +194,8 @@ class LandingEnv(VecEnv):
         cfg = self.env_cfg
         n = len(ids)
         rng = self.rng
-        fresh = wave.sample_params(self.config.wave, rng, n, self.tilt_scale)
-        start = wave.initial_state(fresh)
+        fresh = multisine.sample_params(self.config.wave, rng, n, self.tilt_scale)
+        start = multisine.initial_state(fresh)
         heave_rate = (fresh.amplitude[:, 0] * fresh.omega * np.cos(fresh.phase[:, 0])).sum(-1)
         height = rng.uniform(cfg.init_height_min, cfg.init_height_max, n)
         speed = rng.uniform(-cfg.init_speed_max, cfg.init_speed_max, n)

@@ -22,9 +22,9 @@ from torch import nn
 
 from wavelander.config.root import RootConfig
 from wavelander.errors import CheckpointError
-from wavelander.observation import OBSERVATION_NAMES, OBSERVATION_SIZE, OBSERVATION_UNITS
-from wavelander.provenance import git_state
-from wavelander.training.checkpoint import load_checkpoint, resolve_checkpoint
+from wavelander.landing.observation import OBSERVATION_NAMES, OBSERVATION_SIZE, OBSERVATION_UNITS
+from wavelander.runtime.provenance import git_state
+from wavelander.training.checkpoint import load_checkpoint
 
 
 class InferencePolicy(nn.Module):
@@ -139,12 +139,3 @@ def export_checkpoint(config: RootConfig, checkpoint: Path, out_dir: Path) -> Pa
     source_run = str(checkpoint.resolve().parent.parent)
     policy = InferencePolicy(actor_from_checkpoint(payload))
     return write_exported(policy, out_dir, policy_metadata(config, payload, checkpoint, source_run))
-
-
-def export_stage(config: RootConfig, ctx: Any, source: str) -> None:
-    """`wavelander export <run or checkpoint>`: a run's best checkpoint (else its latest) to ctx.run_dir/exported."""
-    checkpoint = resolve_checkpoint(source, config, prefer_best=True)
-    out_dir = export_checkpoint(config, checkpoint, ctx.run_dir / "exported")
-    ctx.set_tags({"export.checkpoint": str(checkpoint.resolve())})
-    ctx.log_artifact(out_dir, "exported")
-    ctx.console.print(f"exported {checkpoint} -> {out_dir}")

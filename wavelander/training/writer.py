@@ -15,7 +15,7 @@ from typing import Any
 
 from rsl_rl.utils.log_writer import LogWriter
 
-from wavelander.run_context import RunContext
+from wavelander.runtime.run_context import RunContext
 
 _BOUND: list[RunContext] = []
 WALL_TIME_INDEXED = frozenset({"Train/mean_reward/time", "Train/mean_episode_length/time"})

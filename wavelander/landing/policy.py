@@ -14,7 +14,7 @@ import numpy as np
 import torch
 
 from wavelander.errors import CheckpointError
-from wavelander.observation import OBSERVATION_NAMES, OBSERVATION_SIZE
+from wavelander.landing.observation import OBSERVATION_NAMES, OBSERVATION_SIZE
 
 CHUNK = 128
 """Rows per policy call: inference always runs on [CHUNK, 4] blocks so that a row's action never depends on how

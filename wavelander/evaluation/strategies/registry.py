@@ -1,6 +1,7 @@
-"""Vertical strategies: what commands v_ref_z once an episode is laterally aligned.
+"""The strategy registry: what commands v_ref_z once an episode is laterally aligned.
 
-Adding a strategy is one class here (registered with @register) and, when it has parameters, one config
+Adding a strategy is one module in this package (a class registered with @register, imported by the
+package's __init__) and, when it has parameters, one config
 dataclass field on EvalConfig (see `constant`). Every strategy runs at the control rate, sees the policy
 observation o = [h, hdot, tilt, tilt_rate] of its engaged episodes, and is engaged by the protocol after the
 same lateral-alignment criterion (EvalConfig's docstring); before that the vehicle holds altitude.
@@ -54,39 +55,6 @@ class Strategy:
     def command(self, rows: np.ndarray, obs: np.ndarray) -> np.ndarray:
         """v_ref_z [m] in m/s for engaged rows [m] with observations [m, 4]."""
         raise NotImplementedError
-
-
-@register
-class ConstantDescent(Strategy):
-    """The paper's baseline: descend at a fixed speed, whatever the pad does."""
-
-    name = "constant"
-
-    def command(self, rows: np.ndarray, obs: np.ndarray) -> np.ndarray:
-        return np.full(len(rows), -self.config.eval.constant.descent_speed)
-
-
-@register
-class PolicyStrategy(Strategy):
-    """The exported WaveLander policy: one GRU hidden state per episode, zeroed when the episode engages."""
-
-    name = "wavelander"
-    needs_policy = True
-
-    def __init__(self, config: RootConfig, n: int, shared: Any = None) -> None:
-        super().__init__(config, n)
-        self.policy = shared
-        self.policy.reset(n)
-
-    def engage(self, rows: np.ndarray) -> None:
-        self.policy.reset_rows(rows)
-
-    def keep(self, mask: np.ndarray) -> None:
-        super().keep(mask)
-        self.policy.keep(mask)
-
-    def command(self, rows: np.ndarray, obs: np.ndarray) -> np.ndarray:
-        return self.policy.act(obs, rows)
 
 
 def check_strategies(names: list[str]) -> None:

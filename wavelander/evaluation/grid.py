@@ -1,4 +1,4 @@
-"""`wavelander eval`: the paired-seed MuJoCo evaluation of vertical strategies, its table, figures and logs.
+"""The paired-seed MuJoCo evaluation grid of vertical strategies (stage `evaluate`) and its table.
 
 Cells are vehicle x wave x strategy; `eval=paper` (or `--grid paper`) is the paper's grid. All episodes of one
 vehicle run in lock-step batches; each finished episode is appended to episodes.csv at once, so an interrupted
@@ -9,7 +9,6 @@ are written before anything is logged to MLflow.
 from __future__ import annotations
 
 import csv
-import json
 import math
 import os
 import threading
@@ -26,8 +25,6 @@ from wavelander.config import RootConfig, compose
 from wavelander.config.vehicle import VehicleConfig
 from wavelander.config.wave import WaveConfig
 from wavelander.errors import CheckpointError
-from wavelander.evaluation import figures
-from wavelander.evaluation.baselines import add_oracle_fraction
 from wavelander.evaluation.metrics import paired_test, summarise_cell
 from wavelander.evaluation.protocol import (
     EPISODE_FIELDS,
@@ -39,7 +36,8 @@ from wavelander.evaluation.protocol import (
     wave_track,
 )
 from wavelander.evaluation.strategies import DISPLAY_NAMES, STRATEGIES, check_strategies
-from wavelander.policy import find_policy, load_policy
+from wavelander.evaluation.strategies.oracle import add_oracle_fraction
+from wavelander.landing.policy import load_policy
 from wavelander.sim.vehicle import load_vehicle
 
 
@@ -230,7 +228,7 @@ def table_markdown(cells: list[dict], waves: list[str], vehicles: list[str], thr
     return "\n".join(lines) + "\n"
 
 
-def _write_traces(traces: list[Trace], path: Path) -> None:
+def write_traces(traces: list[Trace], path: Path) -> None:
     with open(path, "w", newline="") as handle:
         writer = csv.writer(handle)
         columns = ["t", "h", "hdot", "v_ref", "tilt", "engaged", "contact"]
@@ -239,66 +237,3 @@ def _write_traces(traces: list[Trace], path: Path) -> None:
             s = trace.spec
             for values in zip(*(trace.columns[c] for c in columns), strict=True):
                 writer.writerow([s.vehicle, s.wave, s.strategy, s.seed, *(f"{v:.6g}" for v in values)])
-
-
-def evaluate(config: RootConfig, ctx: Any) -> None:
-    """The `evaluate` stage: run the grid into ctx.run_dir, then log the summary and the folder to MLflow."""
-    vehicles, waves = cell_configs(config, list(getattr(ctx, "overrides", [])))
-    out = Path(ctx.run_dir)
-    rows, traces, wall = run_grid(config, vehicles, waves, out, ctx.console)
-    policy = (
-        str(find_policy(config.eval.policy, config.output_dir))
-        if any(STRATEGIES[s].needs_policy for s in config.eval.strategies)
-        else None
-    )
-    wave_names = [w.name for w in waves]
-    vehicle_names = [v.name for v in vehicles]
-    cells = summarise(rows, config)
-    simulated = sum(r["time_to_touchdown"] if r["landed"] else config.eval.time_limit_s for r in rows)
-    summary = {
-        "seeds": config.eval.seeds,
-        "master_seed": config.seed,
-        "vehicles": vehicle_names,
-        "waves": wave_names,
-        "strategies": list(config.eval.strategies),
-        "policy": policy,
-        "success_threshold": config.eval.success_threshold,
-        "episodes": len(rows),
-        "wall_s": wall,
-        "simulated_s": simulated,
-        "sim_s_per_wall_s": simulated / wall if wall > 0 else None,
-        "cells": cells,
-    }
-    (out / "summary.json").write_text(json.dumps(summary, indent=2))
-    (out / "table.md").write_text(table_markdown(cells, wave_names, vehicle_names, config.eval.success_threshold))
-    figures.stacked_bins(cells, wave_names, out / "theta_td_bins.png")
-    figures.cdf(rows, wave_names, config.eval.success_threshold, out / "theta_td_cdf.png")
-    if traces:
-        _write_traces(traces, out / "traces.csv")
-        shown = [t for t in traces if t.spec.strategy == "wavelander"] or traces
-        figures.policy_behaviour(
-            shown[: max(1, min(3, len(shown)))], config.eval.success_threshold, out / "policy_behaviour.png"
-        )
-    ctx.console.print(f"[bold]eval[/] {len(rows)} episodes in {wall:.1f} s ({simulated / max(wall, 1e-9):.0f} sim-s/s)")
-    ctx.console.print((out / "table.md").read_text())
-    metrics = {"wall_s": wall, "sim_s_per_wall_s": summary["sim_s_per_wall_s"] or 0.0}
-    for cell in cells:
-        prefix = f"{cell['vehicle']}.{cell['wave']}.{cell['strategy']}"
-        metrics[f"{prefix}.success_rate"] = cell["success_rate"]
-        median = cell["theta_td_percentiles"]["50"]
-        if median is not None:
-            metrics[f"{prefix}.theta_td_median"] = median
-        if "mcnemar_vs_constant" in cell:
-            metrics[f"{prefix}.mcnemar_p"] = cell["mcnemar_vs_constant"]["p_value"]
-    ctx.log_metrics(metrics)
-    for name in (
-        "episodes.csv",
-        "summary.json",
-        "table.md",
-        "theta_td_bins.png",
-        "theta_td_cdf.png",
-        "traces.csv",
-        "policy_behaviour.png",
-    ):
-        if (out / name).exists():
-            ctx.log_artifact(out / name)

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from wavelander.attitude import tilt_from_quat, tilt_rate
-from wavelander.wave import _backend
+from wavelander.landing.attitude import tilt_from_quat, tilt_rate
+from wavelander.motion.multisine import _backend
 
 OBSERVATION_NAMES = ("h", "hdot", "tilt", "tilt_rate")
 """Order of the observation entries."""

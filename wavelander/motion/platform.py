@@ -1,8 +1,8 @@
 """One entry point for the pad's motion, whatever generates it (wave.kind).
 
 - multisine: the paper's model, exactly wave.sample_episode_params + wave.rollout (paired seeds unchanged);
-- spectrum: ship-like deck motion (wavelander.sea_spectrum);
-- replay: a recorded CSV (wavelander.motion_replay).
+- spectrum: ship-like deck motion (wavelander.motion.spectrum);
+- replay: a recorded CSV (wavelander.motion.replay).
 
 Every kind draws episode i from rngs[i] alone and returns a WaveTrajectory at wave.dt whose rate is the forward
 difference of the pose, last one repeated, as wave.rollout defines it.
@@ -13,9 +13,9 @@ from __future__ import annotations
 import numpy as np
 
 from wavelander.config.wave import WaveConfig
-from wavelander.motion_replay import replay_pose
-from wavelander.sea_spectrum import spectrum_pose
-from wavelander.wave import WaveTrajectory, rollout, sample_episode_params
+from wavelander.motion.multisine import WaveTrajectory, rollout, sample_episode_params
+from wavelander.motion.replay import replay_pose
+from wavelander.motion.spectrum import spectrum_pose
 
 
 def trajectory(pose: np.ndarray, dt: float) -> WaveTrajectory:

@@ -1,4 +1,4 @@
-"""`wavelander train`: rsl-rl PPO with a GRU actor-critic on the batched landing env, validation, export.
+"""rsl-rl PPO with a GRU actor-critic on the batched landing env, with validation (stage `train`).
 
 Run folder layout: checkpoints/model_<it>.pt (every ppo.save_interval iterations and at the end),
 checkpoints/best.pt (best validation success so far), validation.json (every round), exported/ (the best
@@ -14,17 +14,14 @@ import shutil
 import time
 from typing import Any
 
-import torch
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
 from wavelander.config.root import RootConfig
-from wavelander.errors import ConfigError
-from wavelander.run_context import RunContext
-from wavelander.training import writer
-from wavelander.training.checkpoint import BEST, CHECKPOINT_DIR, load_checkpoint, resolve_checkpoint
+from wavelander.runtime.run_context import RunContext
+from wavelander.training.checkpoint import BEST, CHECKPOINT_DIR, resolve_checkpoint
 from wavelander.training.curriculum import TiltCurriculum
 from wavelander.training.env import LandingEnv
-from wavelander.training.export import InferencePolicy, actor_kwargs, architecture, export_checkpoint
+from wavelander.training.export import InferencePolicy, actor_kwargs, architecture
 from wavelander.training.runner import WavelanderRunner
 from wavelander.training.validation import constant_descent, run_validation
 
@@ -169,7 +166,7 @@ class _Sink:
         """Nothing buffered."""
 
 
-def _progress(ctx: RunContext) -> Progress:
+def progress_bar(ctx: RunContext) -> Progress:
     return Progress(
         TextColumn("[bold]train"),
         BarColumn(),
@@ -179,43 +176,4 @@ def _progress(ctx: RunContext) -> Progress:
         TextColumn("{task.fields[sps]} steps/s"),
         TimeRemainingColumn(),
         console=ctx.console,
-    )
-
-
-def train(config: RootConfig, ctx: RunContext) -> None:
-    """Train, validate every ppo.validation_interval iterations, export the best checkpoint."""
-    if config.wave.kind != "multisine":
-        raise ConfigError(
-            f"wave={config.wave.name} (kind {config.wave.kind}) is an evaluation-only motion: the training env "
-            "implements the paper's multisine model",
-            fix="train on wave=train or a multisine preset and evaluate on this one",
-        )
-    if config.ppo.torch_threads > 0:
-        torch.set_num_threads(config.ppo.torch_threads)
-    with writer.bound(ctx), _progress(ctx) as progress:
-        trainer = Trainer(config, ctx, progress)
-        start = trainer.resume(config.resume) if config.resume else 0
-        progress.update(trainer.task, completed=start)
-        baseline = trainer.baseline()
-        remaining = config.ppo.max_iterations - start
-        if remaining > 0:
-            trainer.runner.learn(remaining)
-    best = ctx.run_dir / CHECKPOINT_DIR / BEST
-    final = best if best.is_file() else resolve_checkpoint(str(ctx.run_dir), config, prefer_best=False)
-    exported = export_checkpoint(config, final, ctx.run_dir / "exported")
-    ctx.log_artifact(exported, "exported")
-    summary = {
-        "best_success": trainer.best_success,
-        "best_iteration": trainer.best_iteration,
-        "constant_descent_success": baseline,
-        "iterations": config.ppo.max_iterations,
-        "wall_time_s": time.monotonic() - trainer.started,
-        "exported_from": str(final),
-        "exported_iteration": int(load_checkpoint(final)["iter"]),
-    }
-    (ctx.run_dir / "training_summary.json").write_text(json.dumps(summary, indent=2))
-    ctx.log_metrics({"Summary/best_success": trainer.best_success, "Summary/wall_time_s": summary["wall_time_s"]})
-    ctx.console.print(
-        f"best validation success {trainer.best_success:.3f} at iteration {trainer.best_iteration} "
-        f"(constant descent {baseline:.3f}); exported to {exported}"
     )

@@ -24,8 +24,8 @@ from rich.console import Console
 
 from wavelander.config.root import RootConfig
 from wavelander.errors import ConfigError, TrackingError
-from wavelander.provenance import provenance
-from wavelander.tracking import Tracker, resolve_uri
+from wavelander.runtime.provenance import provenance
+from wavelander.runtime.tracking import Tracker, resolve_uri
 
 
 def seed_everything(seed: int) -> None:

@@ -1,4 +1,4 @@
-"""`wavelander reproduce`: the paper's grid with the shipped policy, side by side with the paper's Table II.
+"""The paper's Table II and the comparison with it (stage `reproduce`: wavelander.stages.reproduce).
 
 It runs the evaluation stage's grid (both vehicles x 30/40/60 deg x WaveLander and constant descent x paired
 seeds) inside its own run context, then writes reproduction.md: measured success with Wilson intervals next to
@@ -7,14 +7,7 @@ the paper's numbers, each method's margin over constant descent next to the pape
 
 from __future__ import annotations
 
-import dataclasses
-import json
 from typing import Any
-
-from wavelander.config.root import RootConfig
-from wavelander.evaluation.stage import evaluate
-from wavelander.policies import shipped_policy
-from wavelander.run_context import RunContext
 
 PAPER_TABLE: dict[tuple[str, str], dict[str, float]] = {
     ("constant", "cf2"): {"30deg": 0.33, "40deg": 0.14, "60deg": 0.08},
@@ -130,23 +123,3 @@ def extended_markdown(summary: dict[str, Any]) -> str:
                 entries.append(text)
             lines.append(f"| {vehicle.upper()} | {wave} | " + " | ".join(entries) + " |")
     return "\n".join(lines) + "\n"
-
-
-def reproduce(config: RootConfig, ctx: RunContext, extended: bool = False) -> None:
-    """Run the grid with the shipped policy (or --policy) and write reproduction.md (or extended.md) and json."""
-    policy = config.eval.policy or str(shipped_policy())
-    config = dataclasses.replace(config, eval=dataclasses.replace(config.eval, policy=policy))
-    evaluate(config, ctx)
-    summary = json.loads((ctx.run_dir / "summary.json").read_text())
-    if extended:
-        (ctx.run_dir / "extended.md").write_text(extended_markdown(summary))
-        ctx.console.print((ctx.run_dir / "extended.md").read_text())
-        ctx.log_artifact(ctx.run_dir / "extended.md")
-        return
-    rows = comparison(summary)
-    (ctx.run_dir / "reproduction.json").write_text(json.dumps(rows, indent=2))
-    (ctx.run_dir / "reproduction.md").write_text(reproduction_markdown(rows, summary, policy))
-    ctx.console.print((ctx.run_dir / "reproduction.md").read_text())
-    ctx.log_metrics({f"{r['vehicle']}.{r['wave']}.margin": r["margin"] for r in rows})
-    ctx.log_artifact(ctx.run_dir / "reproduction.md")
-    ctx.log_artifact(ctx.run_dir / "reproduction.json")

@@ -1,17 +1,14 @@
-"""`wavelander waves`: what a wave preset really produces, as statistics and a figure, before trusting a result."""
+"""What a wave preset really produces, as statistics and a figure, before trusting a result (stage `waves`)."""
 
 from __future__ import annotations
 
-import json
 import math
 
 import numpy as np
-from rich.table import Table
 
 from wavelander.config.root import RootConfig
-from wavelander.platform_motion import platform_motion
-from wavelander.run_context import RunContext
-from wavelander.wave import WaveTrajectory, episode_rngs
+from wavelander.motion.multisine import WaveTrajectory, episode_rngs
+from wavelander.motion.platform import platform_motion
 
 CALM_TILT = 0.10
 """Tilt (rad) at or below which the pad counts as calm: the paper's touchdown success threshold."""
@@ -67,23 +64,3 @@ def plot_trajectories(trajectory: WaveTrajectory, title: str, path: str, shown: 
     figure.tight_layout()
     figure.savefig(path, dpi=110)
     plt.close(figure)
-
-
-def waves_stage(config: RootConfig, ctx: RunContext, seeds: int, duration_s: float = 30.0) -> None:
-    """Sample N realisations, print and save their statistics, and plot them."""
-    trajectory = sample_trajectories(config, seeds, duration_s)
-    stats = wave_statistics(trajectory)
-    (ctx.run_dir / "waves.json").write_text(json.dumps({"wave": config.wave.name, "seeds": seeds, **stats}, indent=2))
-    figure = ctx.run_dir / "waves.png"
-    plot_trajectories(trajectory, f"wave={config.wave.name}, {seeds} seeds", str(figure))
-
-    table = Table(title=f"wave={config.wave.name}: {seeds} realisations of {duration_s:g} s")
-    table.add_column("statistic")
-    table.add_column("value", justify="right")
-    for key, value in stats.items():
-        table.add_row(key, f"{value:.3f}")
-    ctx.console.print(table)
-    ctx.console.print(f"figure: {figure}")
-    ctx.log_metrics(stats)
-    ctx.log_artifact(ctx.run_dir / "waves.json")
-    ctx.log_artifact(figure)

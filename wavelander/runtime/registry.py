@@ -1,7 +1,7 @@
-"""The stage registry: every command of the CLI is one entry here, run inside one run context.
+"""The stage registry: every command of the CLI is one module of wavelander.stages, run inside one run context.
 
-Entries are "module:function" strings imported on use, so that `wavelander --help` loads neither torch nor
-MuJoCo. A stage is `function(config, ctx, **options)`.
+Entries are module names imported on use, so that `wavelander --help` loads neither torch nor MuJoCo. Every
+stage module has `run(config: RootConfig, ctx: RunContext, **options) -> None`.
 """
 
 from __future__ import annotations
@@ -15,26 +15,26 @@ from wavelander.config.root import RootConfig
 from wavelander.errors import WavelanderError
 
 STAGES: dict[str, str] = {
-    "train": "wavelander.training.stage:train",
-    "evaluate": "wavelander.evaluation.stage:evaluate",
-    "export": "wavelander.training.export:export_stage",
-    "ablate": "wavelander.ablation.stage:ablate",
-    "reproduce": "wavelander.reproduce:reproduce",
-    "waves": "wavelander.waves_report:waves_stage",
-    "fly": "wavelander.deploy.mavlink_node:fly",
-    "sim-mavlink": "wavelander.deploy.sim_endpoint:sim_mavlink",
-    "render": "wavelander.deploy.render:render",
-    "eval-perception": "wavelander.deploy.compare:eval_perception",
-    "fly-ros2": "wavelander.deploy.ros2_node:fly_ros2",
+    "train": "wavelander.stages.train",
+    "evaluate": "wavelander.stages.evaluate",
+    "export": "wavelander.stages.export",
+    "ablate": "wavelander.stages.ablate",
+    "reproduce": "wavelander.stages.reproduce",
+    "waves": "wavelander.stages.waves",
+    "fly": "wavelander.stages.fly",
+    "sim-mavlink": "wavelander.stages.sim_mavlink",
+    "render": "wavelander.stages.render",
+    "eval-perception": "wavelander.stages.eval_perception",
+    "fly-ros2": "wavelander.stages.fly_ros2",
 }
-"""Stage name -> "module:function"."""
+"""Stage name -> the module whose `run` it is."""
 
 
 def resolve(name: str) -> Callable[..., Any]:
-    """The stage function; a stage whose module is not built yet is a clear error, not a stub."""
+    """The stage's `run`; a stage whose module is not built yet is a clear error, not a stub."""
     if name not in STAGES:
         raise WavelanderError(f"unknown stage '{name}'", fix=f"use one of: {', '.join(STAGES)}")
-    module_name, _, function = STAGES[name].partition(":")
+    module_name = STAGES[name]
     try:
         module = importlib.import_module(module_name)
     except ModuleNotFoundError as error:
@@ -44,7 +44,7 @@ def resolve(name: str) -> Callable[..., Any]:
                 fix="see the README for the stages available now",
             ) from None
         raise
-    return getattr(module, function)
+    return module.run
 
 
 def run_stage(
@@ -58,7 +58,7 @@ def run_stage(
     **options: Any,
 ) -> Path:
     """Run one stage in a fresh run context and return its run folder."""
-    from wavelander.run_context import run_context
+    from wavelander.runtime.run_context import run_context
 
     function = resolve(name)
     with run_context(config, name, overrides, argv=argv, parent_run_id=parent_run_id, run_dir=run_dir) as ctx:

@@ -1,4 +1,4 @@
-"""`wavelander ablate`: plan the cells, launch those not yet finished through Hydra, report the comparison.
+"""Plan an ablation sweep's cells and launch those not yet finished through Hydra (stage `ablate`).
 
 Re-running the same command reuses its sweep folder (named after the command's overrides): cells whose
 result.json says FINISHED for the same overrides are skipped, failed or interrupted ones are run again.
@@ -6,17 +6,14 @@ result.json says FINISHED for the same overrides are skipped, failed or interrup
 
 from __future__ import annotations
 
-import json
 import subprocess
 import sys
 from pathlib import Path
 
-from wavelander.ablation.cell import PLAN, read_result
-from wavelander.ablation.report import write_report
 from wavelander.ablation.sweep import NOT_SWEEPABLE, Sweep
 from wavelander.config.root import RootConfig
 from wavelander.errors import ConfigError
-from wavelander.run_context import RunContext, run_label
+from wavelander.runtime.run_context import RunContext, run_label
 
 PAPER_BOUNDS = ["30deg", "40deg", "60deg"]
 """Evaluation waves of a cell when neither ablation.waves nor a wave is given."""
@@ -52,7 +49,7 @@ def describe(config: RootConfig, sweep: Sweep) -> None:
     from rich.console import Console
 
     from wavelander.config.compose import compose
-    from wavelander.stages import stage_overrides
+    from wavelander.runtime.registry import stage_overrides
 
     console = Console()
     waves = eval_waves(config, sweep)
@@ -67,7 +64,7 @@ def describe(config: RootConfig, sweep: Sweep) -> None:
         )
 
 
-def _plan(config: RootConfig, ctx: RunContext, sweep: Sweep) -> dict:
+def sweep_plan(config: RootConfig, ctx: RunContext, sweep: Sweep) -> dict:
     waves = eval_waves(config, sweep)
     return {
         "fixed": list(sweep.fixed),
@@ -82,7 +79,7 @@ def _plan(config: RootConfig, ctx: RunContext, sweep: Sweep) -> dict:
     }
 
 
-def _launch(config: RootConfig, ctx: RunContext, indices: list[int]) -> None:
+def launch(config: RootConfig, ctx: RunContext, indices: list[int]) -> None:
     settings = config.ablation
     command = [
         sys.executable,
@@ -102,19 +99,3 @@ def _launch(config: RootConfig, ctx: RunContext, indices: list[int]) -> None:
         command.append(f"hydra.launcher.n_jobs={settings.n_jobs}")
     ctx.console.print(f"launching {len(indices)} cell(s) with the {settings.launcher} launcher")
     subprocess.run(command, check=False)
-
-
-def ablate(config: RootConfig, ctx: RunContext, sweep: Sweep) -> None:
-    """Run every unfinished cell of the sweep and write ablation.md, ablation.csv and ablation.png."""
-    plan = _plan(config, ctx, sweep)
-    (ctx.run_dir / PLAN).write_text(json.dumps(plan, indent=2))
-    todo = []
-    for cell in plan["cells"]:
-        done = read_result(ctx.run_dir / "cells" / cell["slug"])
-        if done and done.get("status") == "FINISHED" and done.get("overrides") == cell["overrides"]:
-            ctx.console.print(f"cell {cell['index']} ({' '.join(cell['overrides'])}) finished before: skipped")
-        else:
-            todo.append(cell["index"])
-    if todo:
-        _launch(config, ctx, todo)
-    write_report(ctx, plan)

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from wavelander.wave import _backend
+from wavelander.motion.multisine import _backend
 
 
 def quat_from_roll_pitch(roll: Any, pitch: Any) -> Any:

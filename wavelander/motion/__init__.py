@@ -1,0 +1,1 @@
+"""Platform motion: the paper's multisine waves, ship-like deck spectra, recorded replays, their statistics."""

@@ -1,0 +1,1 @@
+"""What every stage runs inside: the stage registry, the run context, MLflow tracking and provenance."""

@@ -1,0 +1,77 @@
+"""Stage `evaluate` (`wavelander eval`): the paired-seed grid (wavelander.evaluation.grid), its summary, table,
+figures and MLflow logs."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from wavelander.config import RootConfig
+from wavelander.evaluation import figures
+from wavelander.evaluation.grid import cell_configs, run_grid, summarise, table_markdown, write_traces
+from wavelander.evaluation.strategies import STRATEGIES
+from wavelander.landing.policy import find_policy
+from wavelander.runtime.run_context import RunContext
+
+
+def run(config: RootConfig, ctx: RunContext) -> None:
+    """The `evaluate` stage: run the grid into ctx.run_dir, then log the summary and the folder to MLflow."""
+    vehicles, waves = cell_configs(config, list(getattr(ctx, "overrides", [])))
+    out = Path(ctx.run_dir)
+    rows, traces, wall = run_grid(config, vehicles, waves, out, ctx.console)
+    policy = (
+        str(find_policy(config.eval.policy, config.output_dir))
+        if any(STRATEGIES[s].needs_policy for s in config.eval.strategies)
+        else None
+    )
+    wave_names = [w.name for w in waves]
+    vehicle_names = [v.name for v in vehicles]
+    cells = summarise(rows, config)
+    simulated = sum(r["time_to_touchdown"] if r["landed"] else config.eval.time_limit_s for r in rows)
+    summary = {
+        "seeds": config.eval.seeds,
+        "master_seed": config.seed,
+        "vehicles": vehicle_names,
+        "waves": wave_names,
+        "strategies": list(config.eval.strategies),
+        "policy": policy,
+        "success_threshold": config.eval.success_threshold,
+        "episodes": len(rows),
+        "wall_s": wall,
+        "simulated_s": simulated,
+        "sim_s_per_wall_s": simulated / wall if wall > 0 else None,
+        "cells": cells,
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    (out / "table.md").write_text(table_markdown(cells, wave_names, vehicle_names, config.eval.success_threshold))
+    figures.stacked_bins(cells, wave_names, out / "theta_td_bins.png")
+    figures.cdf(rows, wave_names, config.eval.success_threshold, out / "theta_td_cdf.png")
+    if traces:
+        write_traces(traces, out / "traces.csv")
+        shown = [t for t in traces if t.spec.strategy == "wavelander"] or traces
+        figures.policy_behaviour(
+            shown[: max(1, min(3, len(shown)))], config.eval.success_threshold, out / "policy_behaviour.png"
+        )
+    ctx.console.print(f"[bold]eval[/] {len(rows)} episodes in {wall:.1f} s ({simulated / max(wall, 1e-9):.0f} sim-s/s)")
+    ctx.console.print((out / "table.md").read_text())
+    metrics = {"wall_s": wall, "sim_s_per_wall_s": summary["sim_s_per_wall_s"] or 0.0}
+    for cell in cells:
+        prefix = f"{cell['vehicle']}.{cell['wave']}.{cell['strategy']}"
+        metrics[f"{prefix}.success_rate"] = cell["success_rate"]
+        median = cell["theta_td_percentiles"]["50"]
+        if median is not None:
+            metrics[f"{prefix}.theta_td_median"] = median
+        if "mcnemar_vs_constant" in cell:
+            metrics[f"{prefix}.mcnemar_p"] = cell["mcnemar_vs_constant"]["p_value"]
+    ctx.log_metrics(metrics)
+    for name in (
+        "episodes.csv",
+        "summary.json",
+        "table.md",
+        "theta_td_bins.png",
+        "theta_td_cdf.png",
+        "traces.csv",
+        "policy_behaviour.png",
+    ):
+        if (out / name).exists():
+            ctx.log_artifact(out / name)

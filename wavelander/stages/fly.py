@@ -1,0 +1,52 @@
+"""Stage `fly`: the exported policy as a MAVLink offboard node (wavelander.deploy.node) above ArduPilot or PX4."""
+
+from __future__ import annotations
+
+from wavelander.config import RootConfig
+from wavelander.deploy.node import build_node, write_flight
+from wavelander.errors import WavelanderError
+from wavelander.runtime.run_context import RunContext
+
+
+def run(
+    config: RootConfig,
+    ctx: RunContext,
+    connect: str | None = None,
+    policy: str | None = None,
+    autopilot: str | None = None,
+    arm: bool | None = None,
+    failsafe: str | None = None,
+    camera: str | None = None,
+) -> None:
+    """Stage `fly`: land with the exported policy over the MAVLink link of config.deploy; each option given (not
+    None) overrides the config field of the same name. With deploy.camera set, the tag comes from that camera in
+    this process instead of LANDING_TARGET."""
+    options = {
+        "connect": connect,
+        "policy": policy,
+        "autopilot": autopilot,
+        "arm": arm,
+        "failsafe": failsafe,
+        "camera": camera,
+    }
+    for key, value in options.items():
+        if value is not None:
+            setattr(config.deploy, key, value)
+    node = build_node(config, ctx.console.print)
+    camera = None
+    if config.deploy.camera is not None:
+        from wavelander.deploy.camera import CameraTagSource
+
+        camera = CameraTagSource(config.deploy)
+        camera.feed(node.tel)
+    try:
+        result = node.fly()
+    finally:
+        node.link.close()
+        if camera is not None:
+            camera.stop.set()
+            ctx.console.print(f"camera: tag found in {camera.detections} of {camera.frames} frames")
+    summary = write_flight(result, ctx)
+    if result.outcome in ("mode_refused", "arming_refused"):
+        raise WavelanderError(f"no landing: {result.events[-1]}", fix="check the autopilot's mode and arming checks")
+    ctx.console.print(f"flight outcome: {summary['outcome']} ({summary['policy_ticks']} policy ticks)")

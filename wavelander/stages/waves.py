@@ -1,0 +1,31 @@
+"""Stage `waves`: sample platform-motion realisations, print their statistics and plot them."""
+
+from __future__ import annotations
+
+import json
+
+from rich.table import Table
+
+from wavelander.config.root import RootConfig
+from wavelander.motion.statistics import plot_trajectories, sample_trajectories, wave_statistics
+from wavelander.runtime.run_context import RunContext
+
+
+def run(config: RootConfig, ctx: RunContext, seeds: int, duration_s: float = 30.0) -> None:
+    """Sample N realisations, print and save their statistics, and plot them."""
+    trajectory = sample_trajectories(config, seeds, duration_s)
+    stats = wave_statistics(trajectory)
+    (ctx.run_dir / "waves.json").write_text(json.dumps({"wave": config.wave.name, "seeds": seeds, **stats}, indent=2))
+    figure = ctx.run_dir / "waves.png"
+    plot_trajectories(trajectory, f"wave={config.wave.name}, {seeds} seeds", str(figure))
+
+    table = Table(title=f"wave={config.wave.name}: {seeds} realisations of {duration_s:g} s")
+    table.add_column("statistic")
+    table.add_column("value", justify="right")
+    for key, value in stats.items():
+        table.add_row(key, f"{value:.3f}")
+    ctx.console.print(table)
+    ctx.console.print(f"figure: {figure}")
+    ctx.log_metrics(stats)
+    ctx.log_artifact(ctx.run_dir / "waves.json")
+    ctx.log_artifact(figure)
