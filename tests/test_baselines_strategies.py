@@ -4,6 +4,8 @@ and each strategy closed around a 1-D first-order vertical response above the pa
 from __future__ import annotations
 
 import copy
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -200,3 +202,9 @@ def test_oracle_never_aims_past_the_time_limit(config) -> None:
     oracle.engage(np.array([0]))
     oracle.command(np.array([0]), np.array([[1.0, 0.0, 0.3, 0.0]]))
     assert 0.0 < oracle.plan[0, 0] <= 5.0
+
+
+def test_importing_the_strategies_package_alone_registers_all_five() -> None:
+    code = "import wavelander.evaluation.strategies as s; print(' '.join(sorted(s.STRATEGIES)))"
+    names = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
+    assert names == ["constant", "oracle", "predictive", "wait_calm", "wavelander"]

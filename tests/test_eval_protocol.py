@@ -10,23 +10,18 @@ from test_eval_fixtures import write_policy
 
 from wavelander.config import compose
 from wavelander.evaluation.grid import cell_configs, run_grid
-from wavelander.evaluation.protocol import (
-    EpisodeSpec,
-    Trace,
-    initial_conditions,
-    observation_noise,
-    simulate,
-    wave_track,
-)
+from wavelander.evaluation.protocol import EpisodeSpec, Trace, observation_noise, simulate
 from wavelander.evaluation.strategies import STRATEGIES, Strategy
+from wavelander.landing.episode import initial_conditions
 from wavelander.motion.multisine import episode_rngs, rollout, sample_episode_params
+from wavelander.motion.platform import episode_motion
 from wavelander.sim.vehicle import load_vehicle
 
 
 def _run(overrides: list[str], strategy: str = "constant", seeds: int = 4, **kwargs):
     config = compose([*overrides, f"eval.seeds={seeds}", f"eval.strategies=[{strategy}]"])
     vehicle = load_vehicle(config.vehicle, config.eval.physics_dt)
-    tracks = {config.wave.name: wave_track(config.seed, config.wave, seeds, config.eval.time_limit_s)}
+    tracks = {config.wave.name: episode_motion(config.seed, config.wave, range(seeds), config.eval.time_limit_s)}
     specs = [EpisodeSpec(config.vehicle.name, config.wave.name, strategy, i) for i in range(seeds)]
     rows: list[dict] = []
     simulate(
@@ -37,7 +32,7 @@ def _run(overrides: list[str], strategy: str = "constant", seeds: int = 4, **kwa
 
 def test_pad_motion_is_the_stream_wavelander_waves_shows() -> None:
     config = compose(["wave=40deg", "seed=3"])
-    track = wave_track(config.seed, config.wave, 5, 2.0)
+    track = episode_motion(config.seed, config.wave, range(5), 2.0)
     for i in (0, 4):
         rngs = episode_rngs(3, [i])
         alone = rollout(sample_episode_params(config.wave, rngs), rngs, track.pose.shape[1] - 1)

@@ -105,6 +105,13 @@ def test_torch_and_numpy_steps_agree() -> None:
 
 def test_trajectory_interpolates_pose_and_gives_rates() -> None:
     _, trajectory = _trajectory("30deg", 2, 200)
-    pose, rate = trajectory.at(0.015)
+    pose, rate = trajectory.at(3, per_wave=2)  # physics step 3 at 2 steps per wave step: halfway from 1 to 2
     np.testing.assert_allclose(pose, 0.5 * (trajectory.pose[:, 1] + trajectory.pose[:, 2]), atol=1e-12)
     np.testing.assert_allclose(rate, (trajectory.pose[:, 2] - trajectory.pose[:, 1]) / trajectory.dt, atol=1e-9)
+
+
+def test_trajectory_holds_its_last_pose_past_its_end() -> None:
+    _, trajectory = _trajectory("30deg", 2, 20)
+    pose, rate = trajectory.at(10 * 21, per_wave=10)
+    np.testing.assert_array_equal(pose, trajectory.pose[:, -1])
+    assert not rate.any()

@@ -44,7 +44,9 @@ class EvalConfig:
     """Exported TorchScript policy (policy.pt or its folder); None picks the newest exported policy under
     output_dir."""
     success_threshold: float = bounded(0.10, gt=0.0)
-    """Touchdown attitude mismatch (rad) at or below which a landing counts as a success."""
+    """Touchdown attitude mismatch (rad) at or below which a landing counts as a success (paper, Sec. IV); the one
+    definition: evaluation, the deploy plant, training's success metric and validation, and the calm fraction of
+    `wavelander waves` all read it."""
     time_limit_s: float = bounded(30.0, gt=0.0)
     """Episode time limit; no touchdown by then is a failure."""
     physics_dt: float = bounded(0.002, gt=0.0)

@@ -11,6 +11,7 @@ import numpy as np
 from wavelander.config import RootConfig
 from wavelander.config.deploy import DeployConfig
 from wavelander.config.vehicle import VehicleConfig
+from wavelander.control.cascade import Gains, lateral_velocity_reference
 from wavelander.deploy.estimator import PadFilter, pad_geometry
 from wavelander.deploy.frames import enu_to_ned
 from wavelander.deploy.telemetry import Telemetry
@@ -61,7 +62,7 @@ class Commander:
     ) -> None:
         self.cfg = cfg
         self.policy = policy
-        self.gains = gains
+        self.gains = Gains.from_config(gains)
         self.gear_offset = np.asarray(gear_offset, dtype=float)
         self.dt = dt
         self.align_radius_m = align_radius_m
@@ -139,12 +140,11 @@ class Commander:
         return Decision(enu_to_ned([*v_xy, v_z]), "policy", f"engaged: h={state.h:.3f} m")
 
     def lateral(self, error: np.ndarray, rate: np.ndarray) -> np.ndarray:
-        """The paper's SE(2) PID v_xy = Kp e + Ki int(e) + Kd de/dt with the vehicle's gains, norm-limited."""
+        """The paper's SE(2) PID v_xy = Kp e + Ki int(e) + Kd de/dt with the vehicle's gains, norm-limited: the
+        evaluation cascade's lateral loop (no pad-velocity feed-forward: the node does not know it)."""
         g = self.gains
         self.integral = np.clip(self.integral + error * self.dt, -g.lateral_integral_max, g.lateral_integral_max)
-        v = g.lateral_kp * error + g.lateral_ki * self.integral + g.lateral_kd * rate
-        speed = float(np.hypot(*v))
-        return v * min(1.0, g.lateral_speed_max / max(speed, 1e-12))
+        return lateral_velocity_reference(error[None], rate[None], self.integral[None], np.zeros((1, 2)), g)[0]
 
 
 def gear_offset(config: RootConfig) -> np.ndarray:

@@ -1,28 +1,36 @@
 """The vehicle behind `wavelander sim-mavlink`: the evaluation's MuJoCo quadrotor above its wave-driven pad, flown
-by the evaluation's velocity, attitude and mixer stages from a velocity setpoint (the autopilot's part of the
-cascade; the lateral SE(2) loop runs in the offboard node).
+by the evaluation's CascadedController with its lateral position loop opened (`velocity_loop_gains`): the
+autopilot's part of the cascade, tracking a velocity setpoint; the lateral SE(2) loop runs in the offboard node.
 
 The endpoint only needs the small `Plant` interface, so another vehicle model plugs in without touching it.
 Touchdown is the first gear-pad contact (wavelander.sim.contact); the plant freezes there, as an evaluation
-episode ends there, and reports the evaluation's touchdown metrics.
+episode ends there, and reports the evaluation's touchdown metrics (wavelander.landing.touchdown).
 """
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Protocol
 
 import numpy as np
 
 from wavelander.config import RootConfig
-from wavelander.control.cascade import Gains, attitude_torque, desired_acceleration, desired_rotation, limit_tilt, mix
-from wavelander.evaluation.protocol import gear_kinematics
-from wavelander.landing.attitude import quat_from_roll_pitch, tilt_from_quat
-from wavelander.motion.multisine import episode_rngs
-from wavelander.motion.platform import platform_motion
+from wavelander.config.vehicle import VehicleConfig
+from wavelander.control.cascade import CascadedController, Gains
+from wavelander.landing.episode import check_rates
+from wavelander.landing.touchdown import PadFrame, pad_frame, touchdown_metrics
+from wavelander.motion.platform import episode_motion
 from wavelander.sim.contact import sphere_contacts
-from wavelander.sim.rotation import quat_to_mat
 from wavelander.sim.scene import BatchScene
 from wavelander.sim.vehicle import load_vehicle
+
+
+def velocity_loop_gains(cfg: VehicleConfig) -> Gains:
+    """The vehicle's cascade gains with the lateral position loop opened: zero PID gains, the horizontal setpoint
+    fed forward at gain 1 and no speed limit, so that CascadedController tracks a full velocity setpoint."""
+    return dataclasses.replace(
+        Gains.from_config(cfg), lateral=np.zeros(3), lateral_feedforward=1.0, lateral_speed_max=np.inf
+    )
 
 
 class Plant(Protocol):
@@ -57,81 +65,54 @@ class CascadePlant:
     ) -> None:
         e = config.eval
         self.dt = e.physics_dt
+        self.steps = 0
         self.time = 0.0
         self.touchdown: dict | None = None
         self.half_size, self.thickness = e.pad_half_size_m, e.pad_thickness_m
         self.success_threshold = e.success_threshold
         self.model = load_vehicle(config.vehicle, self.dt)
-        self.gains = Gains.from_config(config.vehicle)
         self.scene = BatchScene(self.model, 1, self.half_size, self.thickness, self.dt)
-        wave = config.wave
-        rngs = episode_rngs(config.seed, [wave_seed])
-        steps = int(np.ceil(duration_s / wave.dt)) + 2
-        trajectory = platform_motion(wave, rngs, steps)
-        self.wave_dt, self.wave_pose, self.wave_rate = wave.dt, trajectory.pose[0], trajectory.rate[0]
+        self.controller = CascadedController(
+            self.model, velocity_loop_gains(config.vehicle), 1, self.dt, self.scene.gravity
+        )
+        _, self.per_wave = check_rates(config, config.wave.dt)
+        self.motion = episode_motion(config.seed, config.wave, [wave_seed], duration_s)
         qpos = np.zeros((1, 7))
         qpos[0, :2] = init_offset
-        qpos[0, 2] = self.wave_pose[0, 0] + init_height - self.model.gear_point[2]
+        qpos[0, 2] = self.motion.pose[0, 0, 0] + init_height - self.model.gear_point[2]
         qpos[0, 3] = 1.0
         self.scene.set_state(qpos, np.zeros((1, 6)))
-        self.integral = np.zeros((1, 3))
-        self.previous_error: np.ndarray | None = None
-        self._pad_at(0.0)
+        self.pad_now = self._pad_at(0)
 
-    def _pad_at(self, t: float) -> None:
-        k, frac = divmod(t / self.wave_dt, 1.0)
-        k = min(int(k), len(self.wave_pose) - 2)
-        pose = (1.0 - frac) * self.wave_pose[k] + frac * self.wave_pose[k + 1]
-        self.pad_heave_rate = float(self.wave_rate[k, 0])
-        self.pad_quat = quat_from_roll_pitch(pose[1:2], pose[2:3])
-        self.pad_rotation = quat_to_mat(self.pad_quat)
-        self.pad_position = np.array([[0.0, 0.0, pose[0]]])
-        self.scene.set_pads(self.pad_position, self.pad_quat)
+    def _pad_at(self, step: int) -> PadFrame:
+        pad = pad_frame(*self.motion.at(step, self.per_wave), np.zeros((1, 2)))
+        self.scene.set_pads(pad.position, pad.quat)
+        return pad
 
     def vehicle(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         position, rotation, velocity, omega = self.scene.state()
         return position[0], velocity[0], rotation[0], omega[0]
 
     def pad(self) -> tuple[np.ndarray, np.ndarray]:
-        return self.pad_position[0].copy(), self.pad_rotation[0].copy()
+        return self.pad_now.position[0].copy(), self.pad_now.rotation[0].copy()
 
     def step(self, v_ref: np.ndarray) -> None:
         """Contact check, then one physics step of the velocity loop towards v_ref (ENU, m/s)."""
         if self.touchdown is not None:
             return
-        self._pad_at(self.time)
-        position, rotation, velocity, omega = self.scene.state()
+        pad = self.pad_now = self._pad_at(self.steps)
+        body = self.scene.state()
+        position, rotation, velocity, omega = body
         touching = sphere_contacts(
-            position, rotation, self.pad_position, self.pad_rotation, self.model, self.half_size, self.thickness
-        )[0]
+            position, rotation, pad.position, pad.rotation, self.model, self.half_size, self.thickness
+        )
         if touching.any():
-            self.touchdown = self._metrics(position, rotation, velocity, omega, touching)
+            (metrics,) = touchdown_metrics([0], body, pad, touching, self.model, self.success_threshold)
+            self.touchdown = {"time_to_touchdown": self.time, **metrics}
             return
-        g = self.gains
-        error = np.asarray(v_ref, dtype=float)[None] - velocity
-        self.integral = np.clip(self.integral + g.vel_ki * error * self.dt, -g.vel_integral_max, g.vel_integral_max)
-        rate = np.zeros_like(error) if self.previous_error is None else (error - self.previous_error) / self.dt
-        self.previous_error = error
-        a_des = limit_tilt(desired_acceleration(error, self.integral, rate, g, self.scene.gravity), g)
-        z_des = a_des / np.linalg.norm(a_des, axis=-1, keepdims=True)
-        thrust = self.model.mass * np.maximum((a_des * rotation[:, :, 2]).sum(-1), 0.0)
-        torque = attitude_torque(rotation, omega, desired_rotation(z_des), self.model.inertia, g)
-        self.scene.apply(mix(thrust, torque, self.model), rotation)
+        setpoint = np.asarray(v_ref, dtype=float)[None]
+        ctrl = self.controller(position, velocity, rotation, omega, position[:, :2], setpoint[:, :2], setpoint[:, 2])
+        self.scene.apply(ctrl, rotation)
         self.scene.step()
-        self.time += self.dt
-
-    def _metrics(self, position, rotation, velocity, omega, touching) -> dict:
-        """The evaluation's touchdown metrics (wavelander.evaluation.protocol) for this one episode."""
-        gear, gear_velocity = gear_kinematics(position, rotation, velocity, omega, self.model)
-        body_z, pad_z = rotation[0, :, 2], self.pad_rotation[0, :, 2]
-        mismatch = float(np.arccos(np.clip(body_z @ pad_z, -1.0, 1.0)))
-        return {
-            "time_to_touchdown": self.time,
-            "theta_td": mismatch,
-            "success": mismatch <= self.success_threshold,
-            "pad_tilt_td": float(tilt_from_quat(self.pad_quat)[0]),
-            "impact_speed": float(self.pad_heave_rate - gear_velocity[0, 2]),
-            "lateral_offset": float(np.hypot(*(gear[0, :2] - self.pad_position[0, :2]))),
-            "h_td": float(gear[0, 2] - self.pad_position[0, 2]),
-            "contact": "gear" if touching[self.model.is_gear].any() else "hull",
-        }
+        self.steps += 1
+        self.time = self.steps * self.dt

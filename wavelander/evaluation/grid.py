@@ -26,18 +26,12 @@ from wavelander.config.vehicle import VehicleConfig
 from wavelander.config.wave import WaveConfig
 from wavelander.errors import CheckpointError
 from wavelander.evaluation.metrics import paired_test, summarise_cell
-from wavelander.evaluation.protocol import (
-    EPISODE_FIELDS,
-    EpisodeSpec,
-    Trace,
-    check_rates,
-    initial_conditions,
-    simulate,
-    wave_track,
-)
+from wavelander.evaluation.protocol import EPISODE_FIELDS, EpisodeSpec, Trace, simulate
 from wavelander.evaluation.strategies import DISPLAY_NAMES, STRATEGIES, check_strategies
 from wavelander.evaluation.strategies.oracle import add_oracle_fraction
+from wavelander.landing.episode import check_rates, initial_conditions
 from wavelander.landing.policy import load_policy
+from wavelander.motion.platform import episode_motion
 from wavelander.sim.vehicle import load_vehicle
 
 
@@ -98,7 +92,7 @@ def run_grid(
             )
     torch.set_num_threads(1)
     loaded = {v.name: load_vehicle(v, e.physics_dt) for v in vehicles}
-    tracks = {w.name: wave_track(config.seed, w, e.seeds, e.time_limit_s) for w in waves}
+    tracks = {w.name: episode_motion(config.seed, w, range(e.seeds), e.time_limit_s) for w in waves}
     starts = initial_conditions(config, e.seeds)
     units = []
     for vehicle_cfg in vehicles:

@@ -1,10 +1,10 @@
 """The paired-seed episode protocol: all episodes of one vehicle ticked in lock-step in batched MuJoCo models.
 
-Seed i (under the master seed) fixes an episode's pad motion (wave.episode_rngs, the same stream `wavelander
-waves` shows), its initial state and its observation noise, each from its own stream, so every strategy and
-vehicle meets the same conditions and no other episode, batch size or thread count shifts them. Per physics
-step: pad pose from the wave trajectory (linearly interpolated), touchdown check, strategy at the control rate,
-cascaded controller, one mj_step for the whole batch.
+Seed i (under the master seed) fixes an episode's pad motion, its initial state and its observation noise
+(wavelander.landing.episode), so every strategy and vehicle meets the same conditions and no other episode,
+batch size or thread count shifts them. Per physics step: pad pose from the wave trajectory (interpolated as
+WaveTrajectory.at does), touchdown check (wavelander.landing.touchdown, as the deploy plant), strategy at the
+control rate, cascaded controller, one mj_step for the whole batch.
 """
 
 from __future__ import annotations
@@ -17,9 +17,7 @@ import numpy as np
 
 from wavelander.config import RootConfig
 from wavelander.config.vehicle import VehicleConfig
-from wavelander.config.wave import WaveConfig
 from wavelander.control.cascade import CascadedController, Gains
-from wavelander.errors import ConfigError
 from wavelander.evaluation.disturbances import (
     ObservationChannel,
     disturbance_rng,
@@ -30,12 +28,12 @@ from wavelander.evaluation.disturbances import (
 )
 from wavelander.evaluation.strategies import STRATEGIES, Strategy
 from wavelander.evaluation.strategies.oracle import PadFuture
-from wavelander.landing.attitude import quat_from_roll_pitch, tilt_from_quat
+from wavelander.landing.attitude import tilt_from_quat
+from wavelander.landing.episode import check_rates, episode_streams
 from wavelander.landing.observation import build_observation
-from wavelander.motion.multisine import episode_rngs
-from wavelander.motion.platform import platform_motion
+from wavelander.landing.touchdown import gear_kinematics, pad_frame, touchdown_metrics
+from wavelander.motion.multisine import WaveTrajectory, interpolate
 from wavelander.sim.contact import sphere_contacts
-from wavelander.sim.rotation import cross, mat_vec, quat_to_mat
 from wavelander.sim.scene import BatchScene
 from wavelander.sim.vehicle import Vehicle
 
@@ -60,6 +58,17 @@ EPISODE_FIELDS = (
 )
 """Columns of episodes.csv, in order."""
 
+NO_TOUCHDOWN = {
+    "success": False,
+    "theta_td": float("nan"),
+    "pad_tilt_td": float("nan"),
+    "impact_speed": float("nan"),
+    "lateral_offset": float("nan"),
+    "h_td": float("nan"),
+    "contact": "none",
+}
+"""The touchdown columns of an episode that timed out."""
+
 
 @dataclass(frozen=True)
 class EpisodeSpec:
@@ -69,15 +78,6 @@ class EpisodeSpec:
     wave: str
     strategy: str
     seed: int
-
-
-@dataclass(frozen=True)
-class WaveTrack:
-    """Pad motion of seeds 0..S-1 of one wave preset at wave dt: pose and rate [S, T + 1, 3]."""
-
-    dt: float
-    pose: np.ndarray
-    rate: np.ndarray
 
 
 @dataclass
@@ -94,49 +94,6 @@ class Trace:
             self.columns[key].append(float(value))
 
 
-def check_rates(config: RootConfig, wave_dt: float) -> tuple[int, int]:
-    """Physics steps per control period and per wave step; both must be whole numbers."""
-    dt = config.eval.physics_dt
-    ratios = []
-    for name, period in (("control_dt", config.control_dt), ("wave.dt", wave_dt)):
-        ratio = round(period / dt)
-        if ratio < 1 or abs(ratio * dt - period) > 1e-9:
-            raise ConfigError(
-                f"{name}={period} is not a whole multiple of eval.physics_dt={dt}",
-                fix="choose eval.physics_dt dividing control_dt and wave.dt (e.g. 0.002)",
-            )
-        ratios.append(ratio)
-    return ratios[0], ratios[1]
-
-
-def wave_track(seed: int, cfg: WaveConfig, seeds: int, duration: float) -> WaveTrack:
-    """Pad motion of every seed of one preset over `duration` seconds (plus two steps for interpolation)."""
-    steps = int(np.ceil(duration / cfg.dt)) + 2
-    rngs = episode_rngs(seed, range(seeds))
-    trajectory = platform_motion(cfg, rngs, steps)
-    return WaveTrack(dt=cfg.dt, pose=trajectory.pose, rate=trajectory.rate)
-
-
-def episode_streams(seed: int, episode: int) -> tuple[np.random.Generator, np.random.Generator]:
-    """Initial-state and observation-noise generators of one episode, children of SeedSequence([seed, episode])
-    (the pad's stream is that SeedSequence itself, as in wave.episode_rngs)."""
-    init, noise = np.random.SeedSequence([seed, episode]).spawn(2)
-    return np.random.default_rng(init), np.random.default_rng(noise)
-
-
-def initial_conditions(config: RootConfig, seeds: int) -> np.ndarray:
-    """[S, 3] initial height h0 and horizontal offset (x, y) from the pad centre of each seed."""
-    e = config.eval
-    out = np.zeros((seeds, 3))
-    for i in range(seeds):
-        rng, _ = episode_streams(config.seed, i)
-        height = rng.uniform(e.init_height_min, e.init_height_max)
-        radius = rng.uniform(e.init_offset_min, e.init_offset_max)
-        angle = rng.uniform(0.0, 2 * np.pi)
-        out[i] = height, radius * np.cos(angle), radius * np.sin(angle)
-    return out
-
-
 def observation_noise(config: RootConfig, seed: int, steps: int) -> np.ndarray:
     """[steps, 4] Gaussian noise on [h, hdot, tilt, tilt_rate] of one episode (zeros unless eval.obs_noise)."""
     if not config.eval.obs_noise:
@@ -144,14 +101,6 @@ def observation_noise(config: RootConfig, seed: int, steps: int) -> np.ndarray:
     _, rng = episode_streams(config.seed, seed)
     scale = np.array([config.env.obs_noise_height] * 2 + [config.env.obs_noise_attitude] * 2)
     return rng.standard_normal((steps, 4)) * scale
-
-
-def gear_kinematics(
-    position: np.ndarray, rotation: np.ndarray, velocity: np.ndarray, omega: np.ndarray, vehicle: Vehicle
-) -> tuple[np.ndarray, np.ndarray]:
-    """World position and velocity [B, 3] of the lowest landing-gear point."""
-    arm = mat_vec(rotation, np.broadcast_to(vehicle.gear_point, position.shape))
-    return position + arm, velocity + cross(mat_vec(rotation, omega), arm)
 
 
 class EpisodeBatch:
@@ -170,7 +119,7 @@ class EpisodeBatch:
         config: RootConfig,
         vehicle: Vehicle,
         vehicle_cfg: VehicleConfig,
-        tracks: dict[str, WaveTrack],
+        tracks: dict[str, WaveTrajectory],
         starts: np.ndarray,
         shared: dict[str, object],
         pad_velocity: np.ndarray | None = None,
@@ -245,7 +194,7 @@ def simulate(
     config: RootConfig,
     vehicle: Vehicle,
     vehicle_cfg: VehicleConfig,
-    tracks: dict[str, WaveTrack],
+    tracks: dict[str, WaveTrajectory],
     starts: np.ndarray,
     shared: dict[str, object],
     on_finish: Callable[[list[dict]], None],
@@ -271,34 +220,30 @@ def simulate(
         if e.compact_fraction > 0 and active.sum() < e.compact_fraction * len(active):
             batch.keep(active)
         t = step * e.physics_dt
-        k_wave, sub = divmod(step, per_wave)
-        frac = sub / per_wave
-        pose = (1.0 - frac) * batch.pose[:, k_wave] + frac * batch.pose[:, k_wave + 1]
-        heave_rate = batch.rate[:, k_wave, 0]
-        pad_quat = quat_from_roll_pitch(pose[:, 1], pose[:, 2])
-        pad_rotation = quat_to_mat(pad_quat)
         pad_xy = batch.pad_velocity * t
-        pad_position = np.concatenate([pad_xy, pose[:, :1]], axis=1)
-        position, rotation, velocity, omega = batch.scene.state()
+        pad = pad_frame(*interpolate(batch.pose, batch.rate, step, per_wave), pad_xy)
+        body = batch.scene.state()
+        position, rotation, velocity, omega = body
         gear, gear_velocity = gear_kinematics(position, rotation, velocity, omega, vehicle)
-        h = gear[:, 2] - pose[:, 0]
-        hdot = gear_velocity[:, 2] - heave_rate
-        tilt = tilt_from_quat(pad_quat)
+        h = gear[:, 2] - pad.position[:, 2]
+        hdot = gear_velocity[:, 2] - pad.heave_rate
+        tilt = tilt_from_quat(pad.quat)
         batch.max_tilt = np.maximum(batch.max_tilt, tilt)
         batch.max_body_tilt = np.maximum(batch.max_body_tilt, np.arccos(np.clip(rotation[:, 2, 2], -1.0, 1.0)))
         touching = sphere_contacts(
-            position, rotation, pad_position, pad_rotation, vehicle, e.pad_half_size_m, e.pad_thickness_m
+            position, rotation, pad.position, pad.rotation, vehicle, e.pad_half_size_m, e.pad_thickness_m
         )
         landed = touching.any(axis=1) & ~batch.done
         timed_out = ~batch.done & ~landed & (step >= limit_steps)
         finished = landed | timed_out
         if finished.any():
-            mismatch = np.arccos(np.clip((rotation[:, :, 2] * pad_rotation[:, :, 2]).sum(-1), -1.0, 1.0))
+            threshold = e.success_threshold
+            touchdowns = iter(touchdown_metrics(np.flatnonzero(landed), body, pad, touching, vehicle, threshold))
             rows = []
             for i in np.flatnonzero(finished):
                 spec = specs[batch.ids[i]]
                 ok = bool(landed[i])
-                nan = float("nan")
+                touchdown = next(touchdowns) if ok else NO_TOUCHDOWN
                 rows.append(
                     {
                         "vehicle": spec.vehicle,
@@ -306,14 +251,8 @@ def simulate(
                         "strategy": spec.strategy,
                         "seed": spec.seed,
                         "landed": ok,
-                        "success": bool(ok and mismatch[i] <= e.success_threshold),
-                        "theta_td": float(mismatch[i]) if ok else nan,
-                        "pad_tilt_td": float(tilt[i]) if ok else nan,
-                        "impact_speed": float(-hdot[i]) if ok else nan,
-                        "lateral_offset": float(np.hypot(*(gear[i, :2] - pad_xy[i]))) if ok else nan,
-                        "h_td": float(h[i]) if ok else nan,
-                        "contact": ("gear" if touching[i, vehicle.is_gear].any() else "hull") if ok else "none",
-                        "time_to_touchdown": t if ok else nan,
+                        **touchdown,
+                        "time_to_touchdown": t if ok else float("nan"),
                         "align_time": float(batch.align_time[i]),
                         "max_pad_tilt": float(batch.max_tilt[i]),
                         "max_body_tilt": float(batch.max_body_tilt[i]),
@@ -326,7 +265,7 @@ def simulate(
             batch.done |= finished
             on_finish(rows)
         if step % per_control == 0:
-            _control_tick(batch, step // per_control, t, h, hdot, pad_quat, position, velocity, pad_xy, hold_ticks)
+            _control_tick(batch, step // per_control, t, h, hdot, pad.quat, position, velocity, pad_xy, hold_ticks)
             for i in np.flatnonzero(~batch.done):
                 trace = traces.get(int(batch.ids[i]))
                 if trace is not None:
@@ -344,7 +283,7 @@ def simulate(
         if e.disturbance.gust_accel > 0:
             mass = np.full(len(batch.ids), batch.physical.mass)
             batch.scene.xfrc[:, :3] += gust_force(t, batch.gust_start, batch.gust_direction, e.disturbance, mass)
-        batch.scene.set_pads(pad_position, pad_quat)
+        batch.scene.set_pads(pad.position, pad.quat)
         batch.scene.step()
         step += 1
 

@@ -173,13 +173,22 @@ class WaveTrajectory:
     rate: np.ndarray
     """[B, T + 1, 3] their time derivatives (piecewise-linear motion: the forward difference, last repeated)."""
 
-    def at(self, t: float) -> tuple[np.ndarray, np.ndarray]:
-        """Pose and rate [B, 3] at time t, linearly interpolated between wave steps (the pad is continuous)."""
-        position = min(max(t / self.dt, 0.0), self.pose.shape[1] - 1.0)
-        k = min(int(position), self.pose.shape[1] - 2)
-        frac = position - k
-        pose = (1.0 - frac) * self.pose[:, k] + frac * self.pose[:, k + 1]
-        return pose, self.rate[:, k]
+    def at(self, step: int, per_wave: int) -> tuple[np.ndarray, np.ndarray]:
+        """Pose and rate [B, 3] at physics step `step`, per_wave physics steps to a wave step.
+
+        The pose is linear between wave steps (the pad is continuous), from whole step counts so that no summed
+        float time drifts; the rate is that of the wave step. Past the last sample the pad holds still there.
+        """
+        return interpolate(self.pose, self.rate, step, per_wave)
+
+
+def interpolate(pose: np.ndarray, rate: np.ndarray, step: int, per_wave: int) -> tuple[np.ndarray, np.ndarray]:
+    """WaveTrajectory.at on bare pose and rate arrays [B, T + 1, 3] (the evaluation shrinks them as episodes end)."""
+    k, sub = divmod(step, per_wave)
+    if k >= pose.shape[1] - 1:
+        return pose[:, -1], np.zeros_like(rate[:, -1])
+    frac = sub / per_wave
+    return (1.0 - frac) * pose[:, k] + frac * pose[:, k + 1], rate[:, k]
 
 
 def rollout(params: WaveParams, rngs: list[np.random.Generator], steps: int) -> WaveTrajectory:

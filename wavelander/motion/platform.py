@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from wavelander.config.wave import WaveConfig
-from wavelander.motion.multisine import WaveTrajectory, rollout, sample_episode_params
+from wavelander.motion.multisine import WaveTrajectory, episode_rngs, rollout, sample_episode_params
 from wavelander.motion.replay import replay_pose
 from wavelander.motion.spectrum import spectrum_pose
 
@@ -33,3 +33,10 @@ def platform_motion(wave_cfg: WaveConfig, rngs: list[np.random.Generator], steps
     if wave_cfg.kind == "replay":
         return trajectory(replay_pose(wave_cfg.replay, wave_cfg.dt, rngs, steps), wave_cfg.dt)
     raise ValueError(f"unknown wave kind {wave_cfg.kind!r}")  # WaveConfig.check refuses it at compose time
+
+
+def episode_motion(seed: int, wave_cfg: WaveConfig, episodes: list[int] | range, duration_s: float) -> WaveTrajectory:
+    """Pad motion of the episodes `episodes` under master seed `seed` over duration_s (plus two wave steps, so
+    that interpolation never runs out): what every stage that flies paired episodes uses."""
+    steps = int(np.ceil(duration_s / wave_cfg.dt)) + 2
+    return platform_motion(wave_cfg, episode_rngs(seed, episodes), steps)

@@ -10,12 +10,10 @@ from wavelander.config.root import RootConfig
 from wavelander.motion.multisine import WaveTrajectory, episode_rngs
 from wavelander.motion.platform import platform_motion
 
-CALM_TILT = 0.10
-"""Tilt (rad) at or below which the pad counts as calm: the paper's touchdown success threshold."""
 
-
-def wave_statistics(trajectory: WaveTrajectory) -> dict[str, float]:
-    """Realised statistics over all realisations and time steps of a trajectory batch."""
+def wave_statistics(trajectory: WaveTrajectory, calm_tilt: float) -> dict[str, float]:
+    """Realised statistics over all realisations and time steps of a trajectory batch; the pad is calm at or below
+    calm_tilt (rad): the touchdown success threshold, eval.success_threshold."""
     roll, pitch, heave = trajectory.pose[..., 1], trajectory.pose[..., 2], trajectory.pose[..., 0]
     tilt = np.sqrt(roll**2 + pitch**2)
     return {
@@ -24,7 +22,7 @@ def wave_statistics(trajectory: WaveTrajectory) -> dict[str, float]:
         "tilt_max_deg": float(np.degrees(tilt.max())),
         "tilt_p50_deg": float(np.degrees(np.percentile(tilt, 50))),
         "tilt_p95_deg": float(np.degrees(np.percentile(tilt, 95))),
-        "calm_fraction": float((tilt <= CALM_TILT).mean()),
+        "calm_fraction": float((tilt <= calm_tilt).mean()),
         "heave_min_m": float(heave.min()),
         "heave_max_m": float(heave.max()),
     }
@@ -36,7 +34,7 @@ def sample_trajectories(config: RootConfig, seeds: int, duration_s: float) -> Wa
     return platform_motion(config.wave, rngs, math.ceil(duration_s / config.wave.dt))
 
 
-def plot_trajectories(trajectory: WaveTrajectory, title: str, path: str, shown: int = 4) -> None:
+def plot_trajectories(trajectory: WaveTrajectory, title: str, path: str, calm_tilt: float, shown: int = 4) -> None:
     """Heave, roll, pitch and tilt over time of the first few realisations, calm band shaded on the tilt."""
     import matplotlib
 
@@ -57,7 +55,7 @@ def plot_trajectories(trajectory: WaveTrajectory, title: str, path: str, shown: 
             axis.plot(time, values[i], linewidth=0.8, label=f"seed {i}")
         axis.set_ylabel(label)
         axis.grid(alpha=0.3)
-    axes[3].axhspan(0.0, math.degrees(CALM_TILT), color="teal", alpha=0.15, label="tilt <= 0.10 rad")
+    axes[3].axhspan(0.0, math.degrees(calm_tilt), color="teal", alpha=0.15, label=f"tilt <= {calm_tilt:.2f} rad")
     axes[0].legend(loc="upper right", fontsize=7, ncol=min(shown, 4) + 1)
     axes[3].set_xlabel("time (s)")
     figure.suptitle(title)

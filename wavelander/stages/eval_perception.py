@@ -15,6 +15,7 @@ from rich.table import Table
 
 from wavelander.config import RootConfig
 from wavelander.deploy.compare import FIELDS, summarise
+from wavelander.landing.episode import initial_conditions
 from wavelander.runtime.run_context import RunContext
 
 
@@ -24,7 +25,6 @@ def run(config: RootConfig, ctx: RunContext, seeds: int = 10) -> None:
     from wavelander.deploy.loop import fly_in_process, true_tag
     from wavelander.deploy.plant import CascadePlant
     from wavelander.deploy.sim_endpoint import RenderedTag
-    from wavelander.evaluation.protocol import initial_conditions
 
     commander = build_commander(config, ctx.console.print)
     starts = initial_conditions(config, seeds)

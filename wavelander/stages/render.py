@@ -9,6 +9,7 @@ import numpy as np
 from wavelander.config import RootConfig
 from wavelander.deploy.render import RenderScene, VideoWriter
 from wavelander.errors import WavelanderError
+from wavelander.landing.episode import initial_conditions
 from wavelander.runtime.run_context import RunContext
 
 
@@ -32,7 +33,6 @@ def run(
     from wavelander.deploy.loop import PERCEPTIONS, fly_in_process, true_tag
     from wavelander.deploy.plant import CascadePlant
     from wavelander.deploy.sim_endpoint import RenderedTag
-    from wavelander.evaluation.protocol import initial_conditions
 
     if perception not in PERCEPTIONS:
         raise WavelanderError(f"unknown perception '{perception}'", fix=f"use one of {', '.join(PERCEPTIONS)}")

@@ -14,10 +14,10 @@ from wavelander.runtime.run_context import RunContext
 def run(config: RootConfig, ctx: RunContext, seeds: int, duration_s: float = 30.0) -> None:
     """Sample N realisations, print and save their statistics, and plot them."""
     trajectory = sample_trajectories(config, seeds, duration_s)
-    stats = wave_statistics(trajectory)
+    stats = wave_statistics(trajectory, config.eval.success_threshold)
     (ctx.run_dir / "waves.json").write_text(json.dumps({"wave": config.wave.name, "seeds": seeds, **stats}, indent=2))
     figure = ctx.run_dir / "waves.png"
-    plot_trajectories(trajectory, f"wave={config.wave.name}, {seeds} seeds", str(figure))
+    plot_trajectories(trajectory, f"wave={config.wave.name}, {seeds} seeds", str(figure), config.eval.success_threshold)
 
     table = Table(title=f"wave={config.wave.name}: {seeds} realisations of {duration_s:g} s")
     table.add_column("statistic")

@@ -42,9 +42,6 @@ from wavelander.landing.observation import OBSERVATION_SIZE, build_observation
 from wavelander.motion import multisine
 from wavelander.training.reward import TERMS, reward_terms
 
-SUCCESS_TILT = 0.10
-"""Touchdown tilt (rad) at or below which a landing is a success (paper, Sec. IV)."""
-
 
 class LandingEnv(VecEnv):
     """num_envs vertical landings above wave-driven pads, stepped together on one torch device."""
@@ -183,7 +180,7 @@ class LandingEnv(VecEnv):
         for term in TERMS:
             log[f"Episode_Reward/{term}"] = self.episode_sums[term][done]
         log["Episode/touchdown"] = contact[done].float()
-        log["Episode/success"] = (contact & (tilt <= SUCCESS_TILT))[done].float()
+        log["Episode/success"] = (contact & (tilt <= self.config.eval.success_threshold))[done].float()
         if bool(contact.any()):
             log["Episode/touchdown_tilt"] = tilt[contact]
             log["Episode/touchdown_speed"] = hdot[contact].abs()

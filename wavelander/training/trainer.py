@@ -144,8 +144,9 @@ class Trainer:
         )
 
     def baseline(self) -> float:
-        """Constant descent at the action clip in the validation episodes: what timing must beat."""
-        speed = self.config.env.action_clip
+        """Constant descent at eval.constant.descent_speed (evaluation's baseline) in the validation episodes: what
+        timing must beat."""
+        speed = self.config.eval.constant.descent_speed
         episodes = self.config.ppo.validation_episodes
         success = run_validation(constant_descent(speed), self.config, episodes, self.ctx.device)["success"]
         self.ctx.log_metrics({"Validation/constant_descent_success": success}, step=0)

@@ -11,7 +11,7 @@ from collections.abc import Callable
 import torch
 
 from wavelander.config.root import RootConfig
-from wavelander.training.env import SUCCESS_TILT, LandingEnv
+from wavelander.training.env import LandingEnv
 from wavelander.training.export import InferencePolicy
 
 VALIDATION_SEED_OFFSET = 7919
@@ -32,7 +32,8 @@ def constant_descent(speed: float) -> Policy:
 
 @torch.inference_mode()
 def run_validation(policy: Policy, config: RootConfig, episodes: int, device: str = "cpu") -> dict[str, float]:
-    """Success rate (touchdown with tilt <= 0.10 rad) and touchdown statistics of the validation episodes."""
+    """Success rate (touchdown with tilt <= eval.success_threshold) and touchdown statistics of the validation
+    episodes."""
     env = LandingEnv(config, episodes, device, seed=config.seed + VALIDATION_SEED_OFFSET, tilt_scale=1.0)
     hidden = policy.initial_hidden(episodes, device) if isinstance(policy, InferencePolicy) else None
     active = torch.ones(episodes, dtype=torch.bool, device=device)
@@ -53,7 +54,7 @@ def run_validation(policy: Policy, config: RootConfig, episodes: int, device: st
         active &= ~ending
         if not bool(active.any()):
             break
-    success = landed & (tilt <= SUCCESS_TILT)
+    success = landed & (tilt <= config.eval.success_threshold)
     count = max(int(landed.sum()), 1)
     return {
         "success": float(success.float().mean()),
