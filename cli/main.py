@@ -6,6 +6,7 @@ Heavy libraries (torch, MuJoCo, MLflow, Hydra) are imported inside the commands,
 
 from __future__ import annotations
 
+import re
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -26,6 +27,23 @@ app = typer.Typer(
 
 Overrides = Annotated[list[str] | None, typer.Argument(help="Hydra overrides, e.g. wave=60deg reward.sigma_theta=0.02")]
 DryRun = Annotated[bool, typer.Option("--dry-run", help="Print the composed config and exit without work.")]
+
+
+def _flags(settings: dict[str, object]) -> list[str]:
+    """The flags given on the command line as config overrides (None: not given), placed before the user's own
+    overrides; composing them validates them and the run's config.yaml and MLflow params record them."""
+    return [f"{key}={_override_value(value)}" for key, value in settings.items() if value is not None]
+
+
+def _override_value(value: object) -> str:
+    """A value in Hydra's override grammar: strings single-quoted, with Hydra's escapes (a quote, and the
+    backslashes before a quote or at the end, are escaped)."""
+    if isinstance(value, bool):
+        return str(value).lower()
+    if isinstance(value, (int, float)):
+        return repr(value)
+    text = re.sub(r"(\\*)'", lambda m: m.group(1) * 2 + "\\'", str(value))
+    return "'" + re.sub(r"(\\+)$", lambda m: m.group(1) * 2, text) + "'"
 
 
 def _fail(message: str, code: int) -> typer.Exit:
@@ -61,7 +79,7 @@ def _print_config(config) -> None:
     Console().print(Syntax(OmegaConf.to_yaml(OmegaConf.structured(config)), "yaml"))
 
 
-def _dispatch(stage: str, overrides: list[str], dry_run: bool, **options) -> None:
+def _dispatch(stage: str, overrides: list[str], dry_run: bool, **options: object) -> None:
     def action() -> None:
         config, full = _compose(stage, overrides)
         if dry_run:
@@ -108,9 +126,7 @@ def evaluate(
 ) -> None:
     """Evaluate vertical strategies in MuJoCo on paired seeds and write the paper's table and figures."""
     extra = [f"eval={grid}"] if grid else []
-    extra += [f"eval.seeds={seeds}"] if seeds is not None else []
-    extra += [f"eval.policy='{policy}'"] if policy is not None else []
-    extra += [f"eval.traces={traces}"] if traces is not None else []
+    extra += _flags({"eval.seeds": seeds, "eval.policy": policy, "eval.traces": traces})
     _dispatch("evaluate", extra + (overrides or []), dry_run)
 
 
@@ -121,7 +137,7 @@ def export(
     dry_run: DryRun = False,
 ) -> None:
     """Export a checkpoint to TorchScript and ONNX with the normaliser baked in."""
-    _dispatch("export", overrides or [], dry_run, source=source)
+    _dispatch("export", _flags({"export.source": source}) + (overrides or []), dry_run)
 
 
 @app.command()
@@ -169,23 +185,25 @@ def reproduce(
 ) -> None:
     """Reproduce the paper's Table II with the shipped policy: both vehicles x 30/40/60 deg x 100 paired seeds."""
     extra = ["eval=extended"] if extended else []
-    extra += [f"eval.seeds={seeds}"] if seeds is not None else []
-    extra += [f"eval.policy='{policy}'"] if policy is not None else []
-    _dispatch("reproduce", extra + (overrides or []), dry_run, extended=extended)
+    extra += _flags({"eval.seeds": seeds, "eval.policy": policy})
+    _dispatch("reproduce", extra + (overrides or []), dry_run)
 
 
 @app.command()
 def waves(
     overrides: Overrides = None,
-    seeds: Annotated[int, typer.Option(min=1, help="Realisations to sample.")] = 20,
+    seeds: Annotated[int | None, typer.Option(min=1, help="Realisations to sample (waves.seeds, 20).")] = None,
     out: Annotated[
         Path | None, typer.Option(help="Folder for waves.json and waves.png (default: a run folder).")
     ] = None,
-    duration: Annotated[float, typer.Option(min=0.1, help="Seconds per realisation.")] = 30.0,
+    duration: Annotated[
+        float | None, typer.Option(min=0.1, help="Seconds per realisation (waves.duration_s, 30).")
+    ] = None,
     dry_run: DryRun = False,
 ) -> None:
     """Sample platform-motion realisations and show their realised statistics and a figure."""
-    _dispatch("waves", overrides or [], dry_run, seeds=seeds, duration_s=duration, run_dir=out)
+    extra = _flags({"waves.seeds": seeds, "waves.duration_s": duration})
+    _dispatch("waves", extra + (overrides or []), dry_run, run_dir=out)
 
 
 @app.command()
@@ -200,14 +218,17 @@ def fly(
     dry_run: DryRun = False,
 ) -> None:
     """Land a real or simulated vehicle: the exported policy as a MAVLink offboard node (velocity setpoints)."""
-    options = {"connect": connect, "autopilot": autopilot, "arm": arm, "failsafe": failsafe, "camera": camera}
-    _dispatch("fly", overrides or [], dry_run, policy=str(policy) if policy else None, **options)
+    settings = {"connect": connect, "policy": policy, "autopilot": autopilot, "arm": arm, "failsafe": failsafe}
+    extra = _flags({f"deploy.{key}": value for key, value in {**settings, "camera": camera}.items()})
+    _dispatch("fly", extra + (overrides or []), dry_run)
 
 
 @app.command("sim-mavlink")
 def sim_mavlink(
     overrides: Overrides = None,
-    with_node: Annotated[bool, typer.Option("--with-node", help="Also run `fly` against it in this process.")] = False,
+    with_node: Annotated[
+        bool | None, typer.Option("--with-node", help="Also run `fly` against it in this process.")
+    ] = None,
     connect: Annotated[str | None, typer.Option(help="Where the endpoint sends, e.g. udpout:127.0.0.1:14540.")] = None,
     autopilot: Annotated[str | None, typer.Option(help="Flavour to imitate: ardupilot or px4.")] = None,
     latency: Annotated[float | None, typer.Option(min=0.0, help="One-way latency in seconds.")] = None,
@@ -218,33 +239,36 @@ def sim_mavlink(
     dry_run: DryRun = False,
 ) -> None:
     """Serve our MuJoCo vehicle behind a MAVLink endpoint (MAVLink-in-the-loop, not ArduPilot or PX4 SITL)."""
-    options = {"connect": connect, "autopilot": autopilot, "latency_s": latency, "loss": loss, "perception": perception}
-    _dispatch("sim-mavlink", overrides or [], dry_run, with_node=with_node, **options)
+    settings = {"with_node": with_node, "connect": connect, "autopilot": autopilot, "latency_s": latency, "loss": loss}
+    extra = _flags({f"deploy.sim.{key}": value for key, value in {**settings, "perception": perception}.items()})
+    _dispatch("sim-mavlink", extra + (overrides or []), dry_run)
 
 
 @app.command()
 def render(
     overrides: Overrides = None,
-    episodes: Annotated[int, typer.Option(min=1, help="First K evaluation episodes to film.")] = 1,
-    perception: Annotated[str, typer.Option(help="Tag estimate from sim 'state' or rendered 'apriltag'.")] = "state",
-    fps: Annotated[int, typer.Option(min=1, help="Video frame rate.")] = 25,
-    width: Annotated[int, typer.Option(min=16, help="Frame width per view.")] = 320,
-    height: Annotated[int, typer.Option(min=16, help="Frame height per view.")] = 240,
+    episodes: Annotated[int | None, typer.Option(min=1, help="First K evaluation episodes to film (1).")] = None,
+    perception: Annotated[
+        str | None, typer.Option(help="Tag estimate from sim 'state' (default) or rendered 'apriltag'.")
+    ] = None,
+    fps: Annotated[int | None, typer.Option(min=1, help="Video frame rate (25).")] = None,
+    width: Annotated[int | None, typer.Option(min=16, help="Frame width per view (320).")] = None,
+    height: Annotated[int | None, typer.Option(min=16, help="Frame height per view (240).")] = None,
     dry_run: DryRun = False,
 ) -> None:
     """Write an MP4 (chase camera beside the onboard camera) of the first K episodes, logged to MLflow."""
-    options = {"episodes": episodes, "perception": perception, "fps": fps, "width": width, "height": height}
-    _dispatch("render", overrides or [], dry_run, **options)
+    settings = {"episodes": episodes, "perception": perception, "fps": fps, "width": width, "height": height}
+    _dispatch("render", _flags({f"deploy.render.{k}": v for k, v in settings.items()}) + (overrides or []), dry_run)
 
 
 @app.command("eval-perception")
 def eval_perception(
     overrides: Overrides = None,
-    seeds: Annotated[int, typer.Option(min=1, help="Paired seeds.")] = 10,
+    seeds: Annotated[int | None, typer.Option(min=1, help="Paired seeds (deploy.perception_seeds, 10).")] = None,
     dry_run: DryRun = False,
 ) -> None:
     """Fly the same paired seeds on the simulator's tag pose and on rendered AprilTag estimates, side by side."""
-    _dispatch("eval-perception", overrides or [], dry_run, seeds=seeds)
+    _dispatch("eval-perception", _flags({"deploy.perception_seeds": seeds}) + (overrides or []), dry_run)
 
 
 @app.command()

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import pytest
+import yaml
 from typer.testing import CliRunner
 from wavelander.cli.main import app
 
@@ -65,6 +66,8 @@ def test_waves_prints_statistics_and_writes_a_figure(tmp_path: Path, isolated: l
     assert stats["tilt_max_deg"] >= stats["roll_max_deg"]
     assert (out / "waves.png").stat().st_size > 10_000
     assert "calm_fraction" in result.output
+    recorded = yaml.safe_load((out / "config.yaml").read_text())
+    assert recorded["waves"] == {"seeds": 6, "duration_s": 10.0}
 
 
 def test_waves_for_a_seed_are_reproducible(tmp_path: Path, isolated: list[str]) -> None:
@@ -94,3 +97,67 @@ def test_training_on_an_evaluation_only_motion_is_refused(isolated: list[str]) -
     result = runner.invoke(app, ["train", *isolated, "wave=ship_ss4"])
     assert result.exit_code != 0
     assert "evaluation-only motion" in result.output and "Traceback" not in result.output
+
+
+def _dry_run(args: list[str]) -> dict:
+    result = runner.invoke(app, [*args, "--dry-run"])
+    assert result.exit_code == 0, result.output
+    return yaml.safe_load(result.output)
+
+
+def test_fly_connect_reaches_the_composed_config() -> None:
+    assert _dry_run(["fly", "--connect", "udpin:1.2.3.4:9"])["deploy"]["connect"] == "udpin:1.2.3.4:9"
+
+
+@pytest.mark.parametrize(
+    ("args", "path", "expected"),
+    [
+        (
+            ["fly", "--arm", "--failsafe", "hold", "--policy", "p/policy.pt"],
+            "deploy",
+            {"arm": True, "failsafe": "hold"},
+        ),
+        (
+            ["fly", "--camera", "/dev/video2", "--autopilot", "px4"],
+            "deploy",
+            {"camera": "/dev/video2", "autopilot": "px4"},
+        ),
+        (
+            ["sim-mavlink", "--with-node", "--latency", "0.05", "--loss", "0.1"],
+            "deploy.sim",
+            {"with_node": True, "latency_s": 0.05, "loss": 0.1},
+        ),
+        (
+            ["sim-mavlink", "--perception", "apriltag", "--connect", "udpout:h:1"],
+            "deploy.sim",
+            {"perception": "apriltag", "connect": "udpout:h:1"},
+        ),
+        (
+            ["render", "--episodes", "3", "--perception", "apriltag", "--fps", "10", "--width", "64", "--height", "48"],
+            "deploy.render",
+            {"episodes": 3, "perception": "apriltag", "fps": 10, "width": 64, "height": 48},
+        ),
+        (["eval-perception", "--seeds", "3"], "deploy", {"perception_seeds": 3}),
+        (["waves", "--seeds", "4", "--duration", "2.5"], "waves", {"seeds": 4, "duration_s": 2.5}),
+        (["export", "outputs/train/run it's"], "export", {"source": "outputs/train/run it's"}),
+        (["reproduce", "--seeds", "5", "--extended"], "eval", {"seeds": 5, "name": "extended"}),
+    ],
+)
+def test_every_flag_is_a_config_override(args: list[str], path: str, expected: dict) -> None:
+    section = _dry_run(args)
+    for key in path.split("."):
+        section = section[key]
+    assert {k: section[k] for k in expected} == expected
+
+
+@pytest.mark.parametrize(
+    ("args", "key"),
+    [
+        (["render", "--perception", "nope"], "deploy.render.perception"),
+        (["fly", "--failsafe", "dive"], "deploy.failsafe"),
+    ],
+)
+def test_flag_values_are_range_checked_like_overrides(args: list[str], key: str) -> None:
+    result = runner.invoke(app, [*args, "--dry-run"])
+    assert result.exit_code != 0
+    assert key in result.output and "Traceback" not in result.output

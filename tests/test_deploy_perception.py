@@ -131,7 +131,8 @@ def rendered_flight(folder: str) -> dict:
         log_metrics=lambda *a, **k: None,
         log_artifact=lambda *a, **k: None,
     )
-    render.run(config, ctx, episodes=1, perception="apriltag")
+    config.deploy.render.perception = "apriltag"
+    render.run(config, ctx)
     return json.loads((Path(folder) / "render.json").read_text())
 
 
@@ -155,7 +156,8 @@ def compared_flights(folder: str) -> list[dict]:
         log_metrics=lambda *a, **k: None,
         log_artifact=lambda *a, **k: None,
     )
-    eval_perception.run(config, ctx, seeds=1)
+    config.deploy.perception_seeds = 1
+    eval_perception.run(config, ctx)
     with (Path(folder) / "perception.csv").open() as f:
         return list(csv.DictReader(f))
 

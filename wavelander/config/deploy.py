@@ -6,6 +6,9 @@ from dataclasses import dataclass, field
 
 from wavelander.config.fields import bounded
 
+PERCEPTIONS = ("state", "apriltag")
+"""Where a tag estimate can come from: the simulator's pose or the detector on rendered onboard frames."""
+
 
 @dataclass
 class MavlinkSimConfig:
@@ -51,16 +54,39 @@ class MavlinkSimConfig:
     duration_s: float = bounded(60.0, gt=0.0)
     """Serve at most this long."""
     wave_seed: int = bounded(0, ge=0)
-    """Episode index of the pad motion under the run's master seed (wave.episode_rngs)."""
+    """Episode index of the pad motion under the run's master seed (multisine.episode_rngs)."""
+    with_node: bool = False
+    """Also run `fly` against the endpoint in the same process, over loopback UDP (`--with-node`)."""
 
     def check(self) -> tuple[list[str], str] | None:
         """The autopilot flavour must be one the endpoint imitates."""
         if self.autopilot not in ("ardupilot", "px4"):
             return ["autopilot"], f"'{self.autopilot}' is not one of ardupilot, px4"
-        if self.perception not in ("state", "apriltag"):
-            return ["perception"], f"'{self.perception}' is not one of state, apriltag"
+        if self.perception not in PERCEPTIONS:
+            return ["perception"], f"'{self.perception}' is not one of {', '.join(PERCEPTIONS)}"
         if len(self.init_offset_m) != 2:
             return ["init_offset_m"], "need 2 numbers (east, north)"
+        return None
+
+
+@dataclass
+class RenderConfig:
+    """`wavelander render`: which episodes are filmed and how."""
+
+    episodes: int = bounded(1, ge=1)
+    """First K evaluation episodes to film (seed i: its pad motion and initial state)."""
+    perception: str = "state"
+    """Tag estimate the node flies on: 'state' (the simulator's pose) or 'apriltag' (rendered frames)."""
+    fps: int = bounded(25, ge=1)
+    """Video frame rate."""
+    width: int = bounded(320, ge=16)
+    """Frame width per view in pixels."""
+    height: int = bounded(240, ge=16)
+    """Frame height per view in pixels."""
+
+    def check(self) -> tuple[list[str], str] | None:
+        if self.perception not in PERCEPTIONS:
+            return ["perception"], f"'{self.perception}' is not one of {', '.join(PERCEPTIONS)}"
         return None
 
 
@@ -139,6 +165,10 @@ class DeployConfig:
     """Stop (holding) after this long without touchdown."""
     sim: MavlinkSimConfig = field(default_factory=MavlinkSimConfig)
     """The MAVLink-in-the-loop endpoint."""
+    render: RenderConfig = field(default_factory=RenderConfig)
+    """The `render` stage's video."""
+    perception_seeds: int = bounded(10, ge=1)
+    """Paired seeds that `eval-perception` flies with each perception."""
 
     def check(self) -> tuple[list[str], str] | None:
         """Enumerated options and vector sizes."""

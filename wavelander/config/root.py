@@ -13,6 +13,7 @@ from wavelander.config.evaluation import EvalConfig
 from wavelander.config.fields import bounded
 from wavelander.config.ppo import PPOConfig
 from wavelander.config.reward import RewardConfig
+from wavelander.config.stages import ExportConfig, WavesConfig
 from wavelander.config.tracking import TrackingConfig
 from wavelander.config.vehicle import VehicleConfig
 from wavelander.config.wave import WaveConfig
@@ -54,6 +55,10 @@ class RootConfig:
     """Ablation sweep settings."""
     deploy: DeployConfig = field(default_factory=DeployConfig)
     """Deployment path: MAVLink offboard node, MAVLink-in-the-loop endpoint, perception and video."""
+    export: ExportConfig = field(default_factory=ExportConfig)
+    """What `wavelander export` exports."""
+    waves: WavesConfig = field(default_factory=WavesConfig)
+    """What `wavelander waves` samples."""
 
     def check(self) -> tuple[list[str], str] | None:
         """The device must name a torch device."""

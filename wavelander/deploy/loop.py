@@ -16,8 +16,6 @@ from wavelander.deploy.frames import ned_to_enu
 from wavelander.deploy.plant import Plant
 from wavelander.deploy.telemetry import Telemetry
 
-PERCEPTIONS = ("state", "apriltag")
-
 
 def true_tag(plant: Plant) -> tuple[np.ndarray, np.ndarray]:
     """(R_body_pad, P_body->tag) from the simulator's state: what a perfect tag estimator would report."""

@@ -14,18 +14,19 @@ import numpy as np
 from rich.table import Table
 
 from wavelander.config import RootConfig
+from wavelander.deploy.commander import build_commander
 from wavelander.deploy.compare import FIELDS, summarise
+from wavelander.deploy.loop import fly_in_process, true_tag
+from wavelander.deploy.plant import CascadePlant
+from wavelander.deploy.sim_endpoint import RenderedTag
 from wavelander.landing.episode import initial_conditions
 from wavelander.runtime.run_context import RunContext
 
 
-def run(config: RootConfig, ctx: RunContext, seeds: int = 10) -> None:
-    """Fly seeds 0..N-1 with perception=state and perception=apriltag; write perception.csv and a summary."""
-    from wavelander.deploy.commander import build_commander
-    from wavelander.deploy.loop import fly_in_process, true_tag
-    from wavelander.deploy.plant import CascadePlant
-    from wavelander.deploy.sim_endpoint import RenderedTag
-
+def run(config: RootConfig, ctx: RunContext) -> None:
+    """Fly seeds 0..deploy.perception_seeds-1 with perception=state and perception=apriltag; write perception.csv
+    and a summary."""
+    seeds = config.deploy.perception_seeds
     commander = build_commander(config, ctx.console.print)
     starts = initial_conditions(config, seeds)
     rendered = RenderedTag(config)

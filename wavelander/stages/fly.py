@@ -8,30 +8,9 @@ from wavelander.errors import WavelanderError
 from wavelander.runtime.run_context import RunContext
 
 
-def run(
-    config: RootConfig,
-    ctx: RunContext,
-    connect: str | None = None,
-    policy: str | None = None,
-    autopilot: str | None = None,
-    arm: bool | None = None,
-    failsafe: str | None = None,
-    camera: str | None = None,
-) -> None:
-    """Stage `fly`: land with the exported policy over the MAVLink link of config.deploy; each option given (not
-    None) overrides the config field of the same name. With deploy.camera set, the tag comes from that camera in
-    this process instead of LANDING_TARGET."""
-    options = {
-        "connect": connect,
-        "policy": policy,
-        "autopilot": autopilot,
-        "arm": arm,
-        "failsafe": failsafe,
-        "camera": camera,
-    }
-    for key, value in options.items():
-        if value is not None:
-            setattr(config.deploy, key, value)
+def run(config: RootConfig, ctx: RunContext) -> None:
+    """Land with the exported policy over the MAVLink link of config.deploy. With deploy.camera set, the tag comes
+    from that camera in this process instead of LANDING_TARGET."""
     node = build_node(config, ctx.console.print)
     camera = None
     if config.deploy.camera is not None:

@@ -7,36 +7,26 @@ import json
 import numpy as np
 
 from wavelander.config import RootConfig
+from wavelander.deploy.commander import build_commander
+from wavelander.deploy.loop import fly_in_process, true_tag
+from wavelander.deploy.plant import CascadePlant
 from wavelander.deploy.render import RenderScene, VideoWriter
-from wavelander.errors import WavelanderError
+from wavelander.deploy.sim_endpoint import RenderedTag
 from wavelander.landing.episode import initial_conditions
 from wavelander.runtime.run_context import RunContext
 
 
-def run(
-    config: RootConfig,
-    ctx: RunContext,
-    episodes: int = 1,
-    perception: str = "state",
-    fps: int = 25,
-    width: int = 320,
-    height: int = 240,
-) -> None:
-    """Stage `render`: fly the first K episodes of the evaluation (seed i: its pad motion and initial state) with
-    the exported policy in-process and write render.mp4 (chase camera | onboard camera) plus render.json, both
-    logged to MLflow.
+def run(config: RootConfig, ctx: RunContext) -> None:
+    """Fly the first deploy.render.episodes episodes of the evaluation (seed i: its pad motion and initial state)
+    with the exported policy in-process and write render.mp4 (chase camera | onboard camera) plus render.json,
+    both logged to MLflow.
 
-    perception='state' feeds the node the simulator's tag pose; 'apriltag' feeds it the detector's estimate from
-    the rendered onboard frames, closing the loop through images.
+    deploy.render.perception='state' feeds the node the simulator's tag pose; 'apriltag' feeds it the detector's
+    estimate from the rendered onboard frames, closing the loop through images.
     """
-    from wavelander.deploy.commander import build_commander
-    from wavelander.deploy.loop import PERCEPTIONS, fly_in_process, true_tag
-    from wavelander.deploy.plant import CascadePlant
-    from wavelander.deploy.sim_endpoint import RenderedTag
-
-    if perception not in PERCEPTIONS:
-        raise WavelanderError(f"unknown perception '{perception}'", fix=f"use one of {', '.join(PERCEPTIONS)}")
     cfg = config.deploy
+    episodes, perception, fps = cfg.render.episodes, cfg.render.perception, cfg.render.fps
+    width, height = cfg.render.width, cfg.render.height
     scene = RenderScene(config, width, height)
     commander = build_commander(config, ctx.console.print)
     video_path = ctx.run_dir / "render.mp4"

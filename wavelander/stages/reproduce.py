@@ -13,13 +13,13 @@ from wavelander.runtime.run_context import RunContext
 from wavelander.stages import evaluate
 
 
-def run(config: RootConfig, ctx: RunContext, extended: bool = False) -> None:
+def run(config: RootConfig, ctx: RunContext) -> None:
     """Run the grid with the shipped policy (or --policy) and write reproduction.md (or extended.md) and json."""
     policy = config.eval.policy or str(shipped_policy())
     config = dataclasses.replace(config, eval=dataclasses.replace(config.eval, policy=policy))
     evaluate.run(config, ctx)
     summary = json.loads((ctx.run_dir / "summary.json").read_text())
-    if extended:
+    if config.eval.name == "extended":
         (ctx.run_dir / "extended.md").write_text(extended_markdown(summary))
         ctx.console.print((ctx.run_dir / "extended.md").read_text())
         ctx.log_artifact(ctx.run_dir / "extended.md")

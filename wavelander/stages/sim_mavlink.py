@@ -10,15 +10,6 @@ from wavelander.deploy.sim_endpoint import sim_mavlink
 from wavelander.runtime.run_context import RunContext
 
 
-def run(
-    config: RootConfig,
-    ctx: RunContext,
-    with_node: bool = False,
-    connect: str | None = None,
-    autopilot: str | None = None,
-    latency_s: float | None = None,
-    loss: float | None = None,
-    perception: str | None = None,
-) -> None:
-    """Serve the endpoint (and with with_node the node against it); see sim_endpoint.sim_mavlink."""
-    sim_mavlink(config, ctx, with_node, connect, autopilot, latency_s, loss, perception)
+def run(config: RootConfig, ctx: RunContext) -> None:
+    """Serve the endpoint of config.deploy.sim (and with deploy.sim.with_node the node against it)."""
+    sim_mavlink(config, ctx, with_node=config.deploy.sim.with_node)

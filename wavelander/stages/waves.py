@@ -11,8 +11,9 @@ from wavelander.motion.statistics import plot_trajectories, sample_trajectories,
 from wavelander.runtime.run_context import RunContext
 
 
-def run(config: RootConfig, ctx: RunContext, seeds: int, duration_s: float = 30.0) -> None:
+def run(config: RootConfig, ctx: RunContext) -> None:
     """Sample N realisations, print and save their statistics, and plot them."""
+    seeds, duration_s = config.waves.seeds, config.waves.duration_s
     trajectory = sample_trajectories(config, seeds, duration_s)
     stats = wave_statistics(trajectory, config.eval.success_threshold)
     (ctx.run_dir / "waves.json").write_text(json.dumps({"wave": config.wave.name, "seeds": seeds, **stats}, indent=2))
