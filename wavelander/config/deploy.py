@@ -43,15 +43,19 @@ class MavlinkSimConfig:
     refuse_arm: bool = False
     """Deny arming (fault injection)."""
     start_armed: bool = True
-    """Start hovering and armed, as a vehicle handed over to the landing node would be."""
+    """Start hovering and armed, as a vehicle handed over to the landing node would be; False: disarmed, motors
+    off (it falls once the clock starts, unless armed in time)."""
     init_height_m: float = bounded(1.2, gt=0.0)
     """Initial gear-to-pad height."""
     init_offset_m: list[float] = field(default_factory=lambda: [0.15, -0.1])
     """Initial horizontal offset of the vehicle from the pad centre (east, north), in metres."""
     duration_s: float = bounded(60.0, gt=0.0)
-    """Serve at most this long."""
+    """Serve at most this long from the client's first message (and wait at most this long for one)."""
     wave_seed: int = bounded(0, ge=0)
     """Episode index of the pad motion under the run's master seed (wave.episode_rngs)."""
+    origin: list[float] = field(default_factory=lambda: [47.397742, 8.545594, 488.0])
+    """Geodetic point of the local NED origin (the pad's mean centre, also HOME_POSITION): latitude and
+    longitude in degrees, altitude above mean sea level in metres (default: PX4 SITL's default home)."""
 
     def check(self) -> tuple[list[str], str] | None:
         """The autopilot flavour must be one the endpoint imitates."""
@@ -61,6 +65,14 @@ class MavlinkSimConfig:
             return ["perception"], f"'{self.perception}' is not one of state, apriltag"
         if len(self.init_offset_m) != 2:
             return ["init_offset_m"], "need 2 numbers (east, north)"
+        if len(self.origin) != 3:
+            return ["origin"], "need 3 numbers (latitude deg, longitude deg, altitude m AMSL)"
+        lat, lon, alt = self.origin
+        if not (-90.0 < lat < 90.0 and -180.0 <= lon <= 180.0 and -500.0 <= alt <= 10000.0):
+            return ["origin"], (
+                f"{list(self.origin)} is off the globe: need latitude in (-90, 90), longitude in [-180, 180] "
+                "and altitude in [-500, 10000] m"
+            )
         return None
 
 

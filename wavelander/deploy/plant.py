@@ -33,7 +33,9 @@ class Plant(Protocol):
     touchdown: dict | None
     """The touchdown metrics once the gear has touched the pad (the plant stops moving then), else None."""
 
-    def step(self, v_ref: np.ndarray) -> None: ...
+    def step(self, v_ref: np.ndarray, motors: bool = True) -> None:
+        """One physics step towards v_ref; motors=False (disarmed) cuts the thrust."""
+        ...
 
     def vehicle(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Body-origin position [3], world velocity [3], body-to-world rotation [3, 3], body angular velocity [3]."""
@@ -95,8 +97,9 @@ class CascadePlant:
     def pad(self) -> tuple[np.ndarray, np.ndarray]:
         return self.pad_position[0].copy(), self.pad_rotation[0].copy()
 
-    def step(self, v_ref: np.ndarray) -> None:
-        """Contact check, then one physics step of the velocity loop towards v_ref (ENU, m/s)."""
+    def step(self, v_ref: np.ndarray, motors: bool = True) -> None:
+        """Contact check, then one physics step of the velocity loop towards v_ref (ENU, m/s); with the motors
+        off (a disarmed vehicle) no thrust and no torque."""
         if self.touchdown is not None:
             return
         self._pad_at(self.time)
@@ -116,7 +119,8 @@ class CascadePlant:
         z_des = a_des / np.linalg.norm(a_des, axis=-1, keepdims=True)
         thrust = self.model.mass * np.maximum((a_des * rotation[:, :, 2]).sum(-1), 0.0)
         torque = attitude_torque(rotation, omega, desired_rotation(z_des), self.model.inertia, g)
-        self.scene.apply(mix(thrust, torque, self.model), rotation)
+        command = mix(thrust, torque, self.model)
+        self.scene.apply(command if motors else np.zeros_like(command), rotation)
         self.scene.step()
         self.time += self.dt
 

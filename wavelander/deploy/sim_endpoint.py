@@ -1,12 +1,15 @@
 """`wavelander sim-mavlink`: MAVLink-in-the-loop against our own MuJoCo vehicle model (not ArduPilot or PX4 SITL).
 
-No autopilot SITL binary can be installed here, so this endpoint stands in for one at the MAVLink interface the
-offboard node uses, and nothing more: HEARTBEAT (1 Hz), LOCAL_POSITION_NED and ATTITUDE (50 Hz by default),
-EXTENDED_SYS_STATE (1 Hz and at touchdown), LANDING_TARGET (the tag estimate a camera process would publish,
-from the simulator's state with optional noise), COMMAND_ACK for mode changes and arming. It accepts
-SET_POSITION_TARGET_LOCAL_NED with the velocity-only mask in LOCAL_NED and counts anything else as rejected;
-without a valid setpoint for setpoint_timeout_s (or outside GUIDED/OFFBOARD, or disarmed) the vehicle holds.
-Latency and loss apply to every message in both directions. The vehicle runs in real time.
+No autopilot SITL binary can be installed here, so this endpoint stands in for one at the MAVLink interface a
+companion computer or ground station uses, posing as PX4 or ArduCopter (`autopilot_faces`: their mode, setpoint,
+arming and landing rules) with the telemetry their clients expect (`telemetry_messages`). What it implements and
+what it does not, message by message: wavelander/deploy/README.md.
+
+The clock starts when a client first speaks (its first HEARTBEAT, or any message from a client that sends none):
+until then the vehicle waits where it starts and only the streams go out. After touchdown the vehicle rests on
+the pad and the endpoint stays up until it is disarmed (by the client, or by the autopilot's own auto-disarm),
+then lingers so that the disarmed HEARTBEAT gets out. Latency and loss apply to every message in both
+directions. The vehicle runs in real time.
 """
 
 from __future__ import annotations
@@ -25,33 +28,36 @@ import numpy as np
 
 from wavelander.config import RootConfig
 from wavelander.config.deploy import MavlinkSimConfig
-from wavelander.deploy.frames import enu_to_ned, flu_to_frd, mat_to_quat, ned_to_enu, quat_enu_to_attitude
-from wavelander.deploy.loop import true_tag
-from wavelander.deploy.mavlink_node import (
-    ARDUCOPTER_GUIDED,
-    MAV_AUTOPILOT_ARDUPILOTMEGA,
-    MAV_AUTOPILOT_PX4,
-    MAV_CMD_COMPONENT_ARM_DISARM,
-    MAV_CMD_DO_SET_MODE,
-    MAV_FRAME_LOCAL_NED,
-    MAV_MODE_FLAG_CUSTOM_MODE_ENABLED,
-    MAV_MODE_FLAG_SAFETY_ARMED,
-    MAV_RESULT_ACCEPTED,
-    PX4_MAIN_OFFBOARD,
-    VELOCITY_ONLY_MASK,
-    encode_landing_target,
-    open_connection,
+from wavelander.deploy import telemetry_messages as tm
+from wavelander.deploy.autopilot_faces import (
+    FORCE_ARM_DISARM,
+    PX4_OFFBOARD_LOSS_S,
+    PX4_OFFBOARD_STREAM_S,
+    VELOCITY_CONTROL_MASK,
+    face,
+    mavlink,
 )
+from wavelander.deploy.frames import (
+    enu_to_ned,
+    flu_to_frd,
+    mat_to_quat,
+    ned_to_enu,
+    quat_enu_to_attitude,
+    rotation_enu_flu_to_ned_frd,
+)
+from wavelander.deploy.loop import true_tag
+from wavelander.deploy.mavlink_node import encode_landing_target, open_connection
 from wavelander.deploy.plant import CascadePlant, Plant
 
-MAV_RESULT_DENIED = 2
-MAV_RESULT_UNSUPPORTED = 3
-MAV_LANDED_STATE_ON_GROUND = 1
-MAV_LANDED_STATE_IN_AIR = 2
-ARDUCOPTER_LOITER = 5
-PX4_MAIN_POSCTL = 3
-PX4_SETPOINT_STREAM_S = 0.5
-"""PX4 refuses OFFBOARD unless setpoints arrived within this long (it needs a stream before the switch)."""
+M = mavlink
+REQUESTS = {
+    M.MAV_CMD_REQUEST_MESSAGE: None,
+    M.MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES: M.MAVLINK_MSG_ID_AUTOPILOT_VERSION,
+    M.MAV_CMD_GET_HOME_POSITION: M.MAVLINK_MSG_ID_HOME_POSITION,
+}
+"""Commands that ask for one message: the id it names in param1 (None), or the one the legacy command means."""
+STATUSTEXT_REPEAT_S = 1.0
+"""The same STATUSTEXT goes out at most once per this long (a rejected 20 Hz stream would flood the link)."""
 
 
 @dataclass
@@ -60,11 +66,20 @@ class EndpointReport:
 
     setpoints_accepted: int = 0
     setpoints_rejected: int = 0
+    """Setpoints the autopilot could not use (mask, frame) or the endpoint does not fly (see `problems`)."""
+    setpoints_ignored: int = 0
+    """Usable setpoints outside GUIDED, which ArduCopter drops (PX4 counts them as its offboard stream)."""
     descent_setpoints: int = 0
     commands: list[tuple[int, int]] = field(default_factory=list)
-    """(command, MAV_RESULT) of every COMMAND_LONG answered."""
+    """(command, MAV_RESULT) of every COMMAND_LONG / COMMAND_INT answered."""
+    problems: list[str] = field(default_factory=list)
+    """Every distinct STATUSTEXT sent (rejected setpoints, refused disarms, failsafes)."""
     holds: int = 0
-    """Physics steps flown on the hold fallback (no valid setpoint, wrong mode or disarmed)."""
+    """Physics steps flown on the hold fallback (no valid setpoint, or not in the offboard mode)."""
+    client_at: float | None = None
+    """Seconds from the endpoint's start to the client's first message (the clock's zero)."""
+    disarmed_by: str | None = None
+    """'client' or 'autopilot' (its auto-disarm after touchdown), once disarmed after touchdown."""
     touchdown: dict | None = None
     track: list[tuple[float, float, float]] = field(default_factory=list)
     """(time, gear height above the pad, commanded vertical velocity ENU) at 10 Hz."""
@@ -89,21 +104,52 @@ class MavlinkEndpoint:
         self.cfg = cfg
         self.gear_point = np.asarray(gear_point, dtype=float)
         self.rng = np.random.default_rng(seed)
-        self.conn = open_connection(cfg.connect, system=1, component=1)
-        self.px4 = cfg.autopilot == "px4"
+        self.conn = open_connection(cfg.connect, system=1, component=M.MAV_COMP_ID_AUTOPILOT1)
+        self.face = face(cfg.autopilot)
+        self.origin = tuple(float(c) for c in cfg.origin)
         self.armed = cfg.start_armed
-        self.custom_mode = PX4_MAIN_POSCTL << 16 if self.px4 else ARDUCOPTER_LOITER
+        self.custom_mode = self.face.initial_mode
         self.setpoint = np.zeros(3)
         self.setpoint_time = -np.inf
+        self.stream_time = -np.inf
+        """When the last usable setpoint arrived (PX4's offboard proof of life)."""
+        self.client: tuple[int, int] = (0, 0)
+        self.clock_start: float | None = None
+        self.landed_at: float | None = None
+        self.disarmed_at: float | None = None
         self.report = EndpointReport()
         self._queue: list[tuple[float, int, str, Any]] = []
         self._order = itertools.count()
-        self._due = {"heartbeat": 0.0, "position": 0.0, "attitude": 0.0, "tag": 0.0, "sys": 0.0, "track": 0.0}
+        self._said: dict[str, float] = {}
+        self._track_due = 0.0
+        self._now = 0.0
+        """Seconds since serve() started (the boot time of time_boot_ms and of the stream schedule)."""
+        self.period = self._default_periods()
+        self._due = dict.fromkeys(self.period, 0.0)
+
+    def _default_periods(self) -> dict[int, float | None]:
+        """Stream periods (s) per message id, as the imitated autopilot streams them to a companion; None: only
+        on request. SET_MESSAGE_INTERVAL changes them."""
+        cfg = self.cfg
+        hz = {
+            M.MAVLINK_MSG_ID_HEARTBEAT: 1.0,
+            M.MAVLINK_MSG_ID_SYS_STATUS: 1.0,
+            M.MAVLINK_MSG_ID_EXTENDED_SYS_STATE: 1.0,
+            M.MAVLINK_MSG_ID_BATTERY_STATUS: 1.0,
+            M.MAVLINK_MSG_ID_GPS_RAW_INT: 5.0,
+            M.MAVLINK_MSG_ID_LOCAL_POSITION_NED: cfg.position_rate_hz,
+            M.MAVLINK_MSG_ID_GLOBAL_POSITION_INT: cfg.position_rate_hz,
+            M.MAVLINK_MSG_ID_ATTITUDE: cfg.attitude_rate_hz,
+            M.MAVLINK_MSG_ID_ATTITUDE_QUATERNION: cfg.attitude_rate_hz if self.face.name == "px4" else None,
+            M.MAVLINK_MSG_ID_POSITION_TARGET_LOCAL_NED: 10.0,
+            M.MAVLINK_MSG_ID_HOME_POSITION: 0.5 if self.face.streams_home else None,
+            M.MAVLINK_MSG_ID_LANDING_TARGET: cfg.tag_rate_hz,
+            M.MAVLINK_MSG_ID_AUTOPILOT_VERSION: None,
+        }
+        return {k: None if v is None else 1.0 / v for k, v in hz.items()}
 
     def offboard(self) -> bool:
-        if self.px4:
-            return (self.custom_mode >> 16) & 0xFF == PX4_MAIN_OFFBOARD
-        return self.custom_mode == ARDUCOPTER_GUIDED
+        return self.custom_mode == self.face.offboard_mode
 
     def _lost(self) -> bool:
         return self.rng.random() < self.cfg.loss
@@ -118,81 +164,225 @@ class MavlinkEndpoint:
             _, _, direction, msg = heapq.heappop(self._queue)
             if direction == "out":
                 dropout = self.cfg.link_dropout_after_s
-                if dropout is None or now < dropout:
+                if dropout is None or self.clock(now) < dropout:
                     self.conn.mav.send(msg)
             else:
-                self._handle(msg, now)
+                self._handle(msg, self.clock(now))
 
-    def _handle(self, msg: Any, now: float) -> None:
+    def clock(self, now: float) -> float:
+        """Seconds since the client's first message (0 before it)."""
+        return 0.0 if self.clock_start is None else now - self.clock_start
+
+    def _say(self, now: float, text: str, severity: int = M.MAV_SEVERITY_CRITICAL) -> None:
+        """STATUSTEXT to the client, as the autopilot reports a refusal or a failsafe."""
+        if text not in self.report.problems:
+            self.report.problems.append(text)
+        if now - self._said.get(text, -np.inf) >= STATUSTEXT_REPEAT_S:
+            self._said[text] = now
+            self._later(now, "out", self.conn.mav.statustext_encode(severity, text.encode()[:50]))
+
+    def _ours(self, msg: Any) -> bool:
+        """Addressed to this vehicle (system 1, its autopilot) or broadcast."""
+        return msg.target_system in (0, 1) and getattr(msg, "target_component", 0) in (0, M.MAV_COMP_ID_AUTOPILOT1)
+
+    def _handle(self, msg: Any, t: float) -> None:
         kind = msg.get_type()
-        if kind == "SET_POSITION_TARGET_LOCAL_NED":
-            if msg.type_mask == VELOCITY_ONLY_MASK and msg.coordinate_frame == MAV_FRAME_LOCAL_NED:
-                self.setpoint = np.array([msg.vx, msg.vy, msg.vz])
-                self.setpoint_time = now
-                self.report.setpoints_accepted += 1
-                self.report.descent_setpoints += msg.vz > 0
-            else:
-                self.report.setpoints_rejected += 1
-        elif kind == "COMMAND_LONG":
-            result = self._command(msg, now)
+        self.client = (msg.get_srcSystem(), msg.get_srcComponent())
+        if kind == "SET_POSITION_TARGET_LOCAL_NED" and self._ours(msg):
+            self._setpoint(msg, t)
+        elif kind in ("COMMAND_LONG", "COMMAND_INT") and self._ours(msg):
+            result = self._command(msg, t)
             self.report.commands.append((msg.command, result))
-            self._later(now, "out", self.conn.mav.command_ack_encode(msg.command, result))
+            self._ack(t, msg.command, result)
+        elif kind == "SET_MODE" and msg.target_system in (0, 1):
+            result = self._set_mode(msg.base_mode, msg.custom_mode, t)
+            ack = M.MAVLINK_MSG_ID_SET_MODE if self.face.name == "ardupilot" else M.MAV_CMD_DO_SET_MODE
+            self._ack(t, ack, result)
+        elif kind == "PING" and msg.target_system == 0:
+            reply = self.conn.mav.ping_encode(msg.time_usec, msg.seq, *self.client)
+            self._later(self._now, "out", reply)
 
-    def _command(self, msg: Any, now: float) -> int:
-        if msg.command == MAV_CMD_DO_SET_MODE:
-            if self.cfg.refuse_mode or not int(msg.param1) & MAV_MODE_FLAG_CUSTOM_MODE_ENABLED:
-                return MAV_RESULT_DENIED
-            if self.px4:
-                if int(msg.param2) == PX4_MAIN_OFFBOARD and now - self.setpoint_time > PX4_SETPOINT_STREAM_S:
-                    return MAV_RESULT_DENIED
-                self.custom_mode = int(msg.param2) << 16 | int(msg.param3) << 24
-            else:
-                self.custom_mode = int(msg.param2)
-            return MAV_RESULT_ACCEPTED
-        if msg.command == MAV_CMD_COMPONENT_ARM_DISARM:
-            if msg.param1 == 1 and self.cfg.refuse_arm:
-                return MAV_RESULT_DENIED
-            self.armed = msg.param1 == 1
-            return MAV_RESULT_ACCEPTED
-        return MAV_RESULT_UNSUPPORTED
+    def _ack(self, t: float, command: int, result: int) -> None:
+        self._later(self._now, "out", self.conn.mav.command_ack_encode(command, result, 0, 0, *self.client))
 
-    def _command_velocity(self, now: float) -> np.ndarray:
-        """ENU velocity the vehicle flies now: the setpoint while valid, else hold."""
-        valid = self.armed and self.offboard() and now - self.setpoint_time <= self.cfg.setpoint_timeout_s
-        if not valid:
-            self.report.holds += 1
-            return np.zeros(3)
-        return ned_to_enu(self.setpoint)
+    def _attitude(self) -> tuple[np.ndarray, float]:
+        """The FRD body in NED and the yaw, from the plant."""
+        _, _, rotation, _ = self.plant.vehicle()
+        r_ned_frd = rotation_enu_flu_to_ned_frd(rotation)
+        return r_ned_frd, float(np.arctan2(r_ned_frd[1, 0], r_ned_frd[0, 0]))
+
+    def _setpoint(self, msg: Any, t: float) -> None:
+        verdict = self.face.setpoint(msg, *self._attitude())
+        if verdict.velocity_ned is None:
+            self.report.setpoints_rejected += 1
+            self._say(self._now, verdict.problem)
+            if verdict.stops_vehicle and self.offboard():
+                self.setpoint, self.setpoint_time = np.zeros(3), t
+            return
+        if self.face.name == "ardupilot" and not self.offboard():
+            self.report.setpoints_ignored += 1
+            return
+        self.stream_time = t
+        self.setpoint, self.setpoint_time = verdict.velocity_ned, t
+        self.report.setpoints_accepted += 1
+        self.report.descent_setpoints += verdict.velocity_ned[2] > 0
+
+    def _set_mode(self, base_mode: int, custom_mode: int, t: float) -> int:
+        if self.cfg.refuse_mode or not int(base_mode) & M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED:
+            return M.MAV_RESULT_DENIED
+        entering_offboard = custom_mode == self.face.offboard_mode
+        if entering_offboard and self.face.name == "px4" and t - self.stream_time >= PX4_OFFBOARD_STREAM_S:
+            self._say(self._now, "Switching to Offboard is currently not available")
+            return M.MAV_RESULT_TEMPORARILY_REJECTED
+        if entering_offboard and not self.offboard() and self.face.name == "ardupilot":
+            self.setpoint, self.setpoint_time = np.zeros(3), t  # GUIDED starts by holding position
+        self.custom_mode = custom_mode
+        return M.MAV_RESULT_ACCEPTED
+
+    def _command(self, msg: Any, t: float) -> int:
+        command = msg.command
+        if command == M.MAV_CMD_DO_SET_MODE:
+            return self._set_mode(msg.param1, self.face.mode_from_command(msg.param2, msg.param3), t)
+        if command == M.MAV_CMD_NAV_LAND:
+            self.custom_mode = self.face.land_mode
+            return M.MAV_RESULT_ACCEPTED
+        if command == M.MAV_CMD_COMPONENT_ARM_DISARM:
+            return self._arm_disarm(msg.param1, msg.param2, t)
+        if command in REQUESTS:
+            wanted = REQUESTS[command] or round(msg.param1)
+            message = self._message(wanted, self._now) if wanted in self.period else None
+            if message is None:
+                return M.MAV_RESULT_UNSUPPORTED
+            self._later(self._now, "out", message)
+            return M.MAV_RESULT_ACCEPTED
+        if command == M.MAV_CMD_SET_MESSAGE_INTERVAL:
+            wanted, interval_us = round(msg.param1), msg.param2
+            if wanted not in self.period:
+                return M.MAV_RESULT_UNSUPPORTED
+            default = self._default_periods()[wanted]
+            self.period[wanted] = None if interval_us < 0 else default if interval_us == 0 else interval_us * 1e-6
+            self._due[wanted] = self._now
+            return M.MAV_RESULT_ACCEPTED
+        if command == M.MAV_CMD_GET_MESSAGE_INTERVAL:
+            wanted = round(msg.param1)
+            period = self.period.get(wanted)
+            interval = 0 if wanted not in self.period else -1 if period is None else round(period * 1e6)
+            self._later(self._now, "out", self.conn.mav.message_interval_encode(wanted, interval))
+            return M.MAV_RESULT_ACCEPTED
+        return M.MAV_RESULT_UNSUPPORTED
+
+    def _arm_disarm(self, param1: float, param2: float, t: float) -> int:
+        """Arming and disarming by the autopilots' rules: a disarm in the air only with the force code."""
+        if round(param1) == 1:
+            if self.cfg.refuse_arm:
+                return M.MAV_RESULT_DENIED
+            self.armed = True
+            return M.MAV_RESULT_ACCEPTED
+        if not self.armed:
+            return M.MAV_RESULT_ACCEPTED
+        if self.plant.touchdown is None and round(param2) != FORCE_ARM_DISARM:
+            self._say(self._now, "Disarming denied: not landed")
+            return self.face.disarm_refused_result
+        self._disarm(t, "client")
+        return M.MAV_RESULT_ACCEPTED
+
+    def _disarm(self, t: float, by: str) -> None:
+        self.armed = False
+        if self.plant.touchdown is not None:
+            self.disarmed_at, self.report.disarmed_by = t, by
+
+    def _command_velocity(self, t: float) -> np.ndarray:
+        """ENU velocity the vehicle flies now: the landing descent in the land mode, the setpoint while valid in
+        the offboard mode, else hold."""
+        if self.custom_mode == self.face.land_mode:
+            return np.array([0.0, 0.0, -self.face.land_speed_mps])
+        if self.offboard() and t - self.setpoint_time <= self.cfg.setpoint_timeout_s:
+            return ned_to_enu(self.setpoint)
+        self.report.holds += 1
+        return np.zeros(3)
+
+    def _fly(self, t: float) -> None:
+        """Physics up to t, then the autopilot's own reactions: PX4's offboard loss, touchdown, auto-disarm."""
+        if self.face.name == "px4" and self.offboard() and t - self.stream_time > PX4_OFFBOARD_LOSS_S:
+            self.custom_mode = self.face.hold_mode
+            self._say(self._now, "Failsafe: offboard control lost, holding")
+        while self.plant.touchdown is None and self.plant.time + self.plant.dt <= t:
+            v = self._command_velocity(t) if self.armed else np.zeros(3)
+            self.plant.step(v, motors=self.armed)
+            if self.plant.time >= self._track_due:
+                self._track_due = self.plant.time + 0.1
+                position, _, rotation, _ = self.plant.vehicle()
+                h = (position + rotation @ self.gear_point)[2] - self.plant.pad()[0][2]
+                self.report.track.append((self.plant.time, float(h), float(v[2])))
+        if self.plant.touchdown is not None and self.landed_at is None:
+            self.landed_at = t
+            self.report.touchdown = self.plant.touchdown
+            self._due[M.MAVLINK_MSG_ID_EXTENDED_SYS_STATE] = self._now  # the landed state goes out at once
+            if not self.armed:
+                self.disarmed_at = t
+        landed_s = None if self.landed_at is None else t - self.landed_at
+        if self.armed and landed_s is not None and landed_s >= self.face.auto_disarm_s(self.custom_mode):
+            self._disarm(t, "autopilot")
+
+    def _state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Position, velocity (NED), FRD-in-NED rotation and FRD rates; at rest once landed."""
+        position, velocity, rotation, omega = self.plant.vehicle()
+        if self.plant.touchdown is not None:
+            velocity, omega = np.zeros(3), np.zeros(3)
+        return enu_to_ned(position), enu_to_ned(velocity), rotation, flu_to_frd(omega)
+
+    def _message(self, msg_id: int, now: float) -> Any:
+        """One message of the given id describing the vehicle now (None: nothing to say, e.g. no tag seen)."""
+        mav, boot_ms, usec = self.conn.mav, int(now * 1000), int(now * 1e6)
+        p, v, rotation, rates = self._state()
+        landed = self.plant.touchdown is not None
+        if msg_id == M.MAVLINK_MSG_ID_HEARTBEAT:
+            base = M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | (M.MAV_MODE_FLAG_SAFETY_ARMED if self.armed else 0)
+            state = M.MAV_STATE_ACTIVE if self.armed else M.MAV_STATE_STANDBY
+            return mav.heartbeat_encode(M.MAV_TYPE_QUADROTOR, self.face.autopilot, base, self.custom_mode, state)
+        if msg_id == M.MAVLINK_MSG_ID_SYS_STATUS:
+            return tm.sys_status(mav)
+        if msg_id == M.MAVLINK_MSG_ID_EXTENDED_SYS_STATE:
+            state = M.MAV_LANDED_STATE_ON_GROUND if landed else M.MAV_LANDED_STATE_IN_AIR
+            return mav.extended_sys_state_encode(M.MAV_VTOL_STATE_UNDEFINED, state)
+        if msg_id == M.MAVLINK_MSG_ID_BATTERY_STATUS:
+            return tm.battery_status(mav)
+        if msg_id == M.MAVLINK_MSG_ID_LOCAL_POSITION_NED:
+            return mav.local_position_ned_encode(boot_ms, *map(float, p), *map(float, v))
+        r_ned_frd = rotation_enu_flu_to_ned_frd(rotation)
+        yaw = float(np.arctan2(r_ned_frd[1, 0], r_ned_frd[0, 0]))
+        if msg_id == M.MAVLINK_MSG_ID_GLOBAL_POSITION_INT:
+            return tm.global_position_int(mav, boot_ms, self.origin, p, v, yaw)
+        if msg_id == M.MAVLINK_MSG_ID_GPS_RAW_INT:
+            return tm.gps_raw_int(mav, usec, self.origin, p, v)
+        if msg_id == M.MAVLINK_MSG_ID_HOME_POSITION:
+            return tm.home_position(mav, self.origin, usec)
+        if msg_id == M.MAVLINK_MSG_ID_ATTITUDE:
+            roll, pitch, yaw = quat_enu_to_attitude(mat_to_quat(rotation))
+            return mav.attitude_encode(boot_ms, roll, pitch, yaw, *map(float, rates))
+        if msg_id == M.MAVLINK_MSG_ID_ATTITUDE_QUATERNION:
+            return tm.attitude_quaternion(mav, boot_ms, r_ned_frd, rates)
+        if msg_id == M.MAVLINK_MSG_ID_AUTOPILOT_VERSION:
+            return tm.autopilot_version(mav, self.face)
+        if msg_id == M.MAVLINK_MSG_ID_POSITION_TARGET_LOCAL_NED:
+            if not self.offboard():
+                return None
+            target = self.setpoint if self.clock(now) - self.setpoint_time <= self.cfg.setpoint_timeout_s else 0 * p
+            return mav.position_target_local_ned_encode(
+                boot_ms, M.MAV_FRAME_LOCAL_NED, VELOCITY_CONTROL_MASK, 0, 0, 0, *map(float, target), 0, 0, 0, 0, 0
+            )
+        if msg_id == M.MAVLINK_MSG_ID_LANDING_TARGET:
+            dropout = self.cfg.tag_dropout_after_s
+            return self._landing_target() if dropout is None or self.clock(now) < dropout else None
+        return None
 
     def _publish(self, now: float) -> None:
-        cfg, mav, boot_ms = self.cfg, self.conn.mav, int(now * 1000)
-        position, velocity, rotation, omega = self.plant.vehicle()
-        if now >= self._due["heartbeat"]:
-            self._due["heartbeat"] = now + 1.0
-            base = MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | (MAV_MODE_FLAG_SAFETY_ARMED if self.armed else 0)
-            autopilot = MAV_AUTOPILOT_PX4 if self.px4 else MAV_AUTOPILOT_ARDUPILOTMEGA
-            self._later(now, "out", mav.heartbeat_encode(2, autopilot, base, self.custom_mode, 4))
-        if now >= self._due["position"]:
-            self._due["position"] = now + 1.0 / cfg.position_rate_hz
-            p, v = enu_to_ned(position), enu_to_ned(velocity)
-            self._later(now, "out", mav.local_position_ned_encode(boot_ms, *map(float, p), *map(float, v)))
-        if now >= self._due["attitude"]:
-            self._due["attitude"] = now + 1.0 / cfg.attitude_rate_hz
-            roll, pitch, yaw = quat_enu_to_attitude(mat_to_quat(rotation))
-            rates = flu_to_frd(omega)
-            self._later(now, "out", mav.attitude_encode(boot_ms, roll, pitch, yaw, *map(float, rates)))
-        dropout = cfg.tag_dropout_after_s
-        if now >= self._due["tag"] and (dropout is None or now < dropout):
-            self._due["tag"] = now + 1.0 / cfg.tag_rate_hz
-            message = self._landing_target()
-            if message is not None:
-                self._later(now, "out", message)
-        landed = self.plant.touchdown is not None
-        if now >= self._due["sys"] or (landed and self.report.touchdown is None):
-            self._due["sys"] = now + 1.0
-            state = MAV_LANDED_STATE_ON_GROUND if landed else MAV_LANDED_STATE_IN_AIR
-            self._later(now, "out", mav.extended_sys_state_encode(0, state))
-            self.report.touchdown = self.plant.touchdown
+        for msg_id, period in self.period.items():
+            if period is not None and now >= self._due[msg_id]:
+                self._due[msg_id] = now + period
+                message = self._message(msg_id, now)
+                if message is not None:
+                    self._later(now, "out", message)
 
     def _landing_target(self) -> Any:
         """The pad seen from the body (FRD), as a camera process running the tag estimator would report it
@@ -206,31 +396,29 @@ class MavlinkEndpoint:
         return encode_landing_target(self.conn.mav, int(self.plant.time * 1e6), r_body_pad, p_body)
 
     def serve(self, stop: threading.Event | None = None, linger_s: float = 1.0) -> EndpointReport:
-        """Run in real time until duration_s, `stop`, or linger_s after touchdown."""
+        """Run in real time: wait (at most duration_s) for a client, then serve until duration_s on its clock,
+        `stop`, or linger_s after the vehicle is disarmed on the pad."""
         if self.perception is not None:
             self.measure = self.perception()
-        start = time.monotonic()
-        landed_at = None
+        boot = time.monotonic()
         while True:
-            now = time.monotonic() - start
-            if now > self.cfg.duration_s or (stop is not None and stop.is_set()):
+            self._now = now = time.monotonic() - boot
+            t = self.clock(now)
+            waited = now if self.clock_start is None else t
+            if (stop is not None and stop.is_set()) or waited > self.cfg.duration_s:
                 break
-            if landed_at is not None and now - landed_at > linger_s:
+            if self.disarmed_at is not None and t - self.disarmed_at > linger_s:
                 break
             while (msg := self.conn.recv_match(blocking=False)) is not None:
-                if msg.get_type() != "BAD_DATA":
-                    self._later(now, "in", msg)
+                if msg.get_type() == "BAD_DATA":
+                    continue
+                if self.clock_start is None:
+                    self.clock_start = now
+                    self.report.client_at = now
+                self._later(now, "in", msg)
             self._deliver(now)
-            while self.plant.touchdown is None and self.plant.time + self.plant.dt <= now:
-                v = self._command_velocity(now)
-                self.plant.step(v)
-                if self.plant.time >= self._due["track"]:
-                    self._due["track"] = self.plant.time + 0.1
-                    position, _, rotation, _ = self.plant.vehicle()
-                    h = (position + rotation @ self.gear_point)[2] - self.plant.pad()[0][2]
-                    self.report.track.append((self.plant.time, float(h), float(v[2])))
-            if self.plant.touchdown is not None and landed_at is None:
-                landed_at = now
+            if self.clock_start is not None:
+                self._fly(self.clock(now))
             self._publish(now)
             time.sleep(0.0005)
         self.report.touchdown = self.plant.touchdown
@@ -285,8 +473,12 @@ def write_report(report: EndpointReport, ctx: Any) -> dict:
         "touchdown": report.touchdown,
         "setpoints_accepted": report.setpoints_accepted,
         "setpoints_rejected": report.setpoints_rejected,
+        "setpoints_ignored": report.setpoints_ignored,
         "descent_setpoints": report.descent_setpoints,
         "hold_steps": report.holds,
+        "problems": report.problems,
+        "client_at": report.client_at,
+        "disarmed_by": report.disarmed_by,
         "commands": report.commands,
         "track": report.track,
     }
@@ -340,9 +532,7 @@ def sim_mavlink(
             write_flight(node.fly(), ctx)
         finally:
             node.link.close()
-            thread.join(
-                timeout=2.0 if endpoint.plant.touchdown else 0.0
-            )  # it lingers 1 s after touchdown for the disarm
+            thread.join(timeout=2.0 if endpoint.plant.touchdown else 0.0)  # it lingers 1 s after the disarm
             stop.set()
             thread.join(timeout=5.0)
         report = holder["report"]
