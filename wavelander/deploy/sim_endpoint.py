@@ -241,22 +241,23 @@ class MavlinkEndpoint:
 
     def _command(self, msg: Any, t: float) -> int:
         command = msg.command
+        param1, param2, param3 = (_number(getattr(msg, f"param{i}")) for i in (1, 2, 3))
         if command == M.MAV_CMD_DO_SET_MODE:
-            return self._set_mode(msg.param1, self.face.mode_from_command(msg.param2, msg.param3), t)
+            return self._set_mode(param1, self.face.mode_from_command(param2, param3), t)
         if command == M.MAV_CMD_NAV_LAND:
             self.custom_mode = self.face.land_mode
             return M.MAV_RESULT_ACCEPTED
         if command == M.MAV_CMD_COMPONENT_ARM_DISARM:
-            return self._arm_disarm(msg.param1, msg.param2, t)
+            return self._arm_disarm(param1, param2, t)
         if command in REQUESTS:
-            wanted = REQUESTS[command] or round(msg.param1)
+            wanted = REQUESTS[command] or round(param1)
             message = self._message(wanted, self._now) if wanted in self.period else None
             if message is None:
                 return M.MAV_RESULT_UNSUPPORTED
             self._later(self._now, "out", message)
             return M.MAV_RESULT_ACCEPTED
         if command == M.MAV_CMD_SET_MESSAGE_INTERVAL:
-            wanted, interval_us = round(msg.param1), msg.param2
+            wanted, interval_us = round(param1), param2
             if wanted not in self.period:
                 return M.MAV_RESULT_UNSUPPORTED
             default = self._default_periods()[wanted]
@@ -264,7 +265,7 @@ class MavlinkEndpoint:
             self._due[wanted] = self._now
             return M.MAV_RESULT_ACCEPTED
         if command == M.MAV_CMD_GET_MESSAGE_INTERVAL:
-            wanted = round(msg.param1)
+            wanted = round(param1)
             period = self.period.get(wanted)
             interval = 0 if wanted not in self.period else -1 if period is None else round(period * 1e6)
             self._later(self._now, "out", self.conn.mav.message_interval_encode(wanted, interval))
@@ -426,6 +427,11 @@ class MavlinkEndpoint:
             self.measure.close()
         self.conn.close()
         return self.report
+
+
+def _number(value: float) -> float:
+    """A command parameter, NaN (MAVSDK's "unused") read as 0."""
+    return 0.0 if np.isnan(value) else float(value)
 
 
 def _small_rotation(axis_angle: np.ndarray) -> np.ndarray:
