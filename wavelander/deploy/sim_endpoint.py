@@ -225,7 +225,7 @@ class MavlinkEndpoint:
         self.stream_time = t
         self.setpoint, self.setpoint_time = verdict.velocity_ned, t
         self.report.setpoints_accepted += 1
-        self.report.descent_setpoints += verdict.velocity_ned[2] > 0
+        self.report.descent_setpoints += int(verdict.velocity_ned[2] > 0)
 
     def _set_mode(self, base_mode: int, custom_mode: int, t: float) -> int:
         if self.cfg.refuse_mode or not int(base_mode) & M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED:
