@@ -96,7 +96,7 @@ def test_mavsdk_lands_the_px4_face_with_offboard_action_and_telemetry_only(tmp_p
     action.arm()
     with pytest.raises(ActionError):
         action.disarm()  # in the air, without the force code
-    assert telemetry.armed()
+    assert until(telemetry.armed, 2.0)
     offboard.set_velocity_ned(VelocityNedYaw(0.0, 0.0, 0.0, 0.0))
     offboard.start()
     assert until(lambda: telemetry.flight_mode() == FlightMode.OFFBOARD, 3.0)

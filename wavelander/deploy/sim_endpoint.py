@@ -56,6 +56,9 @@ REQUESTS = {
     M.MAV_CMD_GET_HOME_POSITION: M.MAVLINK_MSG_ID_HOME_POSITION,
 }
 """Commands that ask for one message: the id it names in param1 (None), or the one the legacy command means."""
+PHYSICS_SLICE_S = 0.02
+"""At most this much simulated time per pass of the serving loop: on a loaded CPU the vehicle falls behind real
+time rather than the link going silent (a client drops a system after 3 s without a HEARTBEAT)."""
 STATUSTEXT_REPEAT_S = 1.0
 """The same STATUSTEXT goes out at most once per this long (a rejected 20 Hz stream would flood the link)."""
 
@@ -193,16 +196,16 @@ class MavlinkEndpoint:
         elif kind in ("COMMAND_LONG", "COMMAND_INT") and self._ours(msg):
             result = self._command(msg, t)
             self.report.commands.append((msg.command, result))
-            self._ack(t, msg.command, result)
+            self._ack(msg.command, result)
         elif kind == "SET_MODE" and msg.target_system in (0, 1):
             result = self._set_mode(msg.base_mode, msg.custom_mode, t)
             ack = M.MAVLINK_MSG_ID_SET_MODE if self.face.name == "ardupilot" else M.MAV_CMD_DO_SET_MODE
-            self._ack(t, ack, result)
+            self._ack(ack, result)
         elif kind == "PING" and msg.target_system == 0:
             reply = self.conn.mav.ping_encode(msg.time_usec, msg.seq, *self.client)
             self._later(self._now, "out", reply)
 
-    def _ack(self, t: float, command: int, result: int) -> None:
+    def _ack(self, command: int, result: int) -> None:
         self._later(self._now, "out", self.conn.mav.command_ack_encode(command, result, 0, 0, *self.client))
 
     def _attitude(self) -> tuple[np.ndarray, float]:
@@ -307,7 +310,8 @@ class MavlinkEndpoint:
         if self.face.name == "px4" and self.offboard() and t - self.stream_time > PX4_OFFBOARD_LOSS_S:
             self.custom_mode = self.face.hold_mode
             self._say(self._now, "Failsafe: offboard control lost, holding")
-        while self.plant.touchdown is None and self.plant.time + self.plant.dt <= t:
+        until = min(t, self.plant.time + PHYSICS_SLICE_S)
+        while self.plant.touchdown is None and self.plant.time + self.plant.dt <= until:
             v = self._command_velocity(t) if self.armed else np.zeros(3)
             self.plant.step(v, motors=self.armed)
             if self.plant.time >= self._track_due:
