@@ -41,7 +41,9 @@ class Plant(Protocol):
     touchdown: dict | None
     """The touchdown metrics once the gear has touched the pad (the plant stops moving then), else None."""
 
-    def step(self, v_ref: np.ndarray) -> None: ...
+    def step(self, v_ref: np.ndarray, motors: bool = True) -> None:
+        """One physics step towards v_ref; motors=False (disarmed) cuts the thrust."""
+        ...
 
     def vehicle(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Body-origin position [3], world velocity [3], body-to-world rotation [3, 3], body angular velocity [3]."""
@@ -96,8 +98,9 @@ class CascadePlant:
     def pad(self) -> tuple[np.ndarray, np.ndarray]:
         return self.pad_now.position[0].copy(), self.pad_now.rotation[0].copy()
 
-    def step(self, v_ref: np.ndarray) -> None:
-        """Contact check, then one physics step of the velocity loop towards v_ref (ENU, m/s)."""
+    def step(self, v_ref: np.ndarray, motors: bool = True) -> None:
+        """Contact check, then one physics step of the velocity loop towards v_ref (ENU, m/s); with the motors
+        off (a disarmed vehicle) no thrust and no torque."""
         if self.touchdown is not None:
             return
         pad = self.pad_now = self._pad_at(self.steps)
@@ -112,7 +115,7 @@ class CascadePlant:
             return
         setpoint = np.asarray(v_ref, dtype=float)[None]
         ctrl = self.controller(position, velocity, rotation, omega, position[:, :2], setpoint[:, :2], setpoint[:, 2])
-        self.scene.apply(ctrl, rotation)
+        self.scene.apply(ctrl if motors else np.zeros_like(ctrl), rotation)
         self.scene.step()
         self.steps += 1
         self.time = self.steps * self.dt
