@@ -32,11 +32,13 @@ class StandIn(torch.nn.Module):
             self.head.bias.fill_(-0.3)
 
     def forward(self, obs: torch.Tensor, hidden: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """A constant descent at -0.3 m/s with the exported signature."""
         out, hidden = self.gru(obs.unsqueeze(0), hidden)
         return self.head(out[0]), hidden
 
 
 def stand_in_policy(folder: Path) -> Path:
+    """Script the stand-in policy into folder/exported with its policy.json; returns the policy.pt path."""
     torch.jit.script(StandIn()).save(str(folder / "policy.pt"))
     meta = {
         "observation": ["h", "hdot", "tilt", "tilt_rate"],
@@ -52,6 +54,7 @@ def stand_in_policy(folder: Path) -> Path:
 
 
 def main() -> None:
+    """Run the benchmark and print its figures."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--policy", default=None)
     parser.add_argument("--seeds", type=int, default=100)

@@ -58,6 +58,7 @@ class _Timing:
 
 
 def main() -> None:
+    """Run the benchmark and print its figures."""
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--iterations", type=int, default=5, help="PPO iterations to time (after one warm-up)")
     parser.add_argument("--skip-env", action="store_true", help="time only the PPO iteration")

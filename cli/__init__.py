@@ -1,0 +1,1 @@
+"""The `wavelander` command line, installed as wavelander.cli."""

@@ -10,7 +10,7 @@ import re
 import sys
 from collections.abc import Callable
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
@@ -79,7 +79,7 @@ def _print_config(config) -> None:
     Console().print(Syntax(OmegaConf.to_yaml(OmegaConf.structured(config)), "yaml"))
 
 
-def _dispatch(stage: str, overrides: list[str], dry_run: bool, **options: object) -> None:
+def _dispatch(stage: str, overrides: list[str], dry_run: bool, **options: Any) -> None:
     def action() -> None:
         config, full = _compose(stage, overrides)
         if dry_run:

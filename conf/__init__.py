@@ -1,0 +1,1 @@
+"""Hydra presets, one folder per config group; installed as wavelander.conf."""

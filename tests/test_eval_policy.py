@@ -36,6 +36,7 @@ def test_newest_exported_policy_is_the_default(tmp_path: Path) -> None:
         ("corrupt", "not a loadable TorchScript policy"),
         ("no_json", "policy.json is missing"),
         ("bad_json", "not valid JSON"),
+        ("binary_json", "not valid JSON"),
         ("obs_size", "expects a 5-entry observation"),
         ("signature", "does not accept"),
     ],
@@ -50,6 +51,8 @@ def test_bad_policy_files_are_one_line_checkpoint_errors(tmp_path: Path, damage:
         path.with_name("policy.json").unlink()
     elif damage == "bad_json":
         path.with_name("policy.json").write_text("{oops")
+    elif damage == "binary_json":
+        path.with_name("policy.json").write_bytes(b"\xff\xfe{")
     elif damage == "signature":
         meta = json.loads(path.with_name("policy.json").read_text())
         meta.update(obs_size=4, observation=["h", "hdot", "tilt", "tilt_rate"])

@@ -65,6 +65,7 @@ def describe(config: RootConfig, sweep: Sweep) -> None:
 
 
 def sweep_plan(config: RootConfig, ctx: RunContext, sweep: Sweep) -> dict:
+    """The sweep's plan (cells.json): its cells, seeds, vehicles, waves and tracking store."""
     waves = eval_waves(config, sweep)
     return {
         "fixed": list(sweep.fixed),
@@ -80,6 +81,7 @@ def sweep_plan(config: RootConfig, ctx: RunContext, sweep: Sweep) -> dict:
 
 
 def launch(config: RootConfig, ctx: RunContext, indices: list[int]) -> None:
+    """Run the cells `indices` through the Hydra app with the configured launcher, in a child process."""
     settings = config.ablation
     command = [
         sys.executable,

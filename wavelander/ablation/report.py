@@ -72,7 +72,9 @@ def _plot(rows: list[dict[str, Any]], plan: dict[str, Any], path: Path) -> None:
     figure, axis = plt.subplots(figsize=(max(6, 1.6 * len(columns) * max(1, len(rows)) / 2), 4))
     width = 0.8 / max(1, len(rows))
     for i, (row, label) in enumerate(zip(rows, cells, strict=True)):
-        xs, ys, errors = [], [], [[], []]
+        xs: list[float] = []
+        ys: list[float] = []
+        errors: list[list[float]] = [[], []]
         for j, column in enumerate(columns):
             if f"{column} success" in row:
                 xs.append(j + i * width)

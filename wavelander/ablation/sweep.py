@@ -57,8 +57,9 @@ def _parse(arguments: list[str]):
             parsed = parser.parse_overrides(arguments)
             for override in parsed:
                 if override.is_sweep_override() and not override.is_discrete_sweep():
+                    kind = override.value_type.name.lower() if override.value_type else "this"
                     raise ConfigError(
-                        f"{override.input_line}: {override.value_type.name.lower()} sweeps cannot be enumerated",
+                        f"{override.input_line}: {kind} sweeps cannot be enumerated",
                         fix="use a comma list, range(), choice() or glob()",
                     )
             return parsed, BasicSweeper.split_arguments(parsed, None)[0]

@@ -98,10 +98,11 @@ def _unknown_key(cfg: DictConfig, schema: type, prefix: str = "") -> str | None:
     declared = {f.name for f in dataclasses.fields(schema)}
     for key in cfg:
         if key not in declared:
-            return f"{prefix}{key}"
+            return prefix + str(key)
         value = cfg[key]
-        if isinstance(value, DictConfig) and dataclasses.is_dataclass(OmegaConf.get_type(value)):
-            found = _unknown_key(value, OmegaConf.get_type(value), f"{prefix}{key}.")
+        node_type = OmegaConf.get_type(value) if isinstance(value, DictConfig) else None
+        if node_type is not None and dataclasses.is_dataclass(node_type):
+            found = _unknown_key(value, node_type, f"{prefix}{key!s}.")
             if found:
                 return found
     return None
@@ -116,6 +117,8 @@ def to_config(cfg: DictConfig) -> RootConfig:
         config = OmegaConf.to_object(cfg)
     except OmegaConfBaseException as error:
         raise _omegaconf_error(error) from None
+    if not isinstance(config, RootConfig):
+        raise ConfigError("the composed config is not a RootConfig", fix="extend wavelander_schema in conf/config.yaml")
     validate(config)
     return config
 

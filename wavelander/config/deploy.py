@@ -85,6 +85,7 @@ class RenderConfig:
     """Frame height per view in pixels."""
 
     def check(self) -> tuple[list[str], str] | None:
+        """Enumerated options of the render."""
         if self.perception not in PERCEPTIONS:
             return ["perception"], f"'{self.perception}' is not one of {', '.join(PERCEPTIONS)}"
         return None

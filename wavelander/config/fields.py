@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import field
 from typing import Any
 
@@ -29,7 +30,7 @@ def bounded(
     return field(default=default, metadata=metadata)
 
 
-def describe_range(meta: dict[str, float | None]) -> str:
+def describe_range(meta: Mapping[str, Any]) -> str:
     """Human-readable range of a bounded field, e.g. 'in (0, 90)' or '>= 0'."""
     lo = f"({meta['gt']}" if meta.get("gt") is not None else f"[{meta['ge']}" if meta.get("ge") is not None else None
     hi = f"{meta['lt']})" if meta.get("lt") is not None else f"{meta['le']}]" if meta.get("le") is not None else None
@@ -42,7 +43,7 @@ def describe_range(meta: dict[str, float | None]) -> str:
     return "any value"
 
 
-def _in_range(value: float, meta: dict[str, float | None]) -> bool:
+def _in_range(value: float, meta: Mapping[str, Any]) -> bool:
     if not math.isfinite(value):
         return False
     checks = (

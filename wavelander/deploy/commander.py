@@ -23,9 +23,11 @@ from wavelander.landing.observation import build_observation
 class Policy(Protocol):
     """What the node needs of an exported policy (wavelander.landing.policy.ExportedPolicy)."""
 
-    def reset(self, n: int) -> None: ...
+    def reset(self, n: int) -> None:
+        """Start n fresh episodes (zero recurrent state)."""
 
-    def act(self, obs: np.ndarray) -> np.ndarray: ...
+    def act(self, obs: np.ndarray) -> np.ndarray:
+        """Raw vertical velocity command [n] for observations [n, 4]."""
 
 
 @dataclass(frozen=True)
@@ -105,7 +107,7 @@ class Commander:
             self.outage_start = now
         climbing = self.cfg.failsafe == "climb" and now - self.outage_start < self.cfg.failsafe_climb_s
         climb = self.cfg.climb_speed_mps if climbing else 0.0
-        return Decision(guard_setpoint(enu_to_ned([0.0, 0.0, climb]), fresh=False), "failsafe", reason)
+        return Decision(guard_setpoint(enu_to_ned(np.array([0.0, 0.0, climb])), fresh=False), "failsafe", reason)
 
     def tick(self, tel: Telemetry, now: float) -> Decision:
         """One control period: the setpoint from the freshest telemetry."""
@@ -119,6 +121,7 @@ class Commander:
             self.filter.update(tel.tag_stamp, geometry)
         if self.filter.state is None or self.filter.count < self.cfg.warmup_measurements:
             return Decision(np.zeros(3), "wait", "tag filter warming up")
+        assert tel.tag_time is not None  # staleness() found a fresh tag
         state = self.filter.predict(min(now - tel.tag_time, self.cfg.tag_timeout_s))
         h, hdot = np.array([state.h]), np.array([state.hdot])
         pad_quat = state.pad_quat[None]
@@ -135,9 +138,9 @@ class Commander:
             self.engaged = True
             self.policy.reset(1)
         if not self.engaged:
-            return Decision(enu_to_ned([*v_xy, 0.0]), "wait", "aligning")
+            return Decision(enu_to_ned(np.array([*v_xy, 0.0])), "wait", "aligning")
         v_z = float(self.policy.act(obs.astype(np.float32))[0])
-        return Decision(enu_to_ned([*v_xy, v_z]), "policy", f"engaged: h={state.h:.3f} m")
+        return Decision(enu_to_ned(np.array([*v_xy, v_z])), "policy", f"engaged: h={state.h:.3f} m")
 
     def lateral(self, error: np.ndarray, rate: np.ndarray) -> np.ndarray:
         """The paper's SE(2) PID v_xy = Kp e + Ki int(e) + Kd de/dt with the vehicle's gains, norm-limited: the

@@ -64,8 +64,8 @@ def mat_to_quat(m: np.ndarray) -> np.ndarray:
     else:
         s = 2.0 * np.sqrt(1.0 + m[2, 2] - m[0, 0] - m[1, 1])
         q = [(m[1, 0] - m[0, 1]) / s, (m[0, 2] + m[2, 0]) / s, (m[1, 2] + m[2, 1]) / s, s / 4]
-    q = np.array(q)
-    return q if q[0] >= 0 else -q
+    quat = np.array(q)
+    return quat if quat[0] >= 0 else -quat
 
 
 def euler_to_mat(roll: float, pitch: float, yaw: float) -> np.ndarray:

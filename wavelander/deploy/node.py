@@ -91,11 +91,13 @@ class OffboardNode:
         return False
 
     def flavour(self) -> str:
+        """'px4' or 'ardupilot': the configured autopilot, else the one the heartbeat names."""
         if self.cfg.autopilot != "auto":
             return self.cfg.autopilot
         return "px4" if self.tel.autopilot == MAV_AUTOPILOT_PX4 else "ardupilot"
 
     def in_offboard_mode(self) -> bool:
+        """Whether the autopilot is in GUIDED (ArduPilot) or OFFBOARD (PX4)."""
         if self.flavour() == "px4":
             return (self.tel.custom_mode >> 16) & 0xFF == PX4_MAIN_OFFBOARD
         return self.tel.custom_mode == ARDUCOPTER_GUIDED
@@ -235,6 +237,7 @@ class Link:
             tel.absorb(msg, now)
 
     def send_velocity(self, tel: Telemetry, v_ned: np.ndarray) -> None:
+        """One velocity-only SET_POSITION_TARGET_LOCAL_NED to the vehicle."""
         boot_ms = int((time.monotonic() - self.start) * 1000) & 0xFFFFFFFF
         self.conn.mav.set_position_target_local_ned_send(
             boot_ms,
@@ -255,8 +258,10 @@ class Link:
         )
 
     def command(self, tel: Telemetry, command: int, *params: float) -> None:
+        """One COMMAND_LONG to the vehicle, unused parameters zero."""
         values = [float(p) for p in params] + [0.0] * (7 - len(params))
         self.conn.mav.command_long_send(*tel.target, command, 0, *values)
 
     def close(self) -> None:
+        """Close the connection."""
         self.conn.close()

@@ -10,6 +10,7 @@ episode ends there, and reports the evaluation's touchdown metrics (wavelander.l
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
 from typing import Protocol
 
 import numpy as np
@@ -41,7 +42,8 @@ class Plant(Protocol):
     touchdown: dict | None
     """The touchdown metrics once the gear has touched the pad (the plant stops moving then), else None."""
 
-    def step(self, v_ref: np.ndarray) -> None: ...
+    def step(self, v_ref: np.ndarray) -> None:
+        """Advance one physics step towards the world velocity setpoint v_ref [3] (m/s)."""
 
     def vehicle(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Body-origin position [3], world velocity [3], body-to-world rotation [3, 3], body angular velocity [3]."""
@@ -59,7 +61,7 @@ class CascadePlant:
         self,
         config: RootConfig,
         init_height: float,
-        init_offset: tuple[float, float],
+        init_offset: Sequence[float],
         wave_seed: int,
         duration_s: float,
     ) -> None:
@@ -90,10 +92,12 @@ class CascadePlant:
         return pad
 
     def vehicle(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Body-origin position, world velocity, body-to-world rotation and body angular velocity."""
         position, rotation, velocity, omega = self.scene.state()
         return position[0], velocity[0], rotation[0], omega[0]
 
     def pad(self) -> tuple[np.ndarray, np.ndarray]:
+        """Pad centre and pad rotation as of the last step."""
         return self.pad_now.position[0].copy(), self.pad_now.rotation[0].copy()
 
     def step(self, v_ref: np.ndarray) -> None:

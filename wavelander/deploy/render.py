@@ -157,8 +157,10 @@ class VideoWriter:
         self.frames = 0
 
     def add(self, frame: np.ndarray) -> None:
+        """Append one RGB frame."""
         self.writer.send(np.ascontiguousarray(frame))
         self.frames += 1
 
     def close(self) -> None:
+        """Finish the file."""
         self.writer.close()

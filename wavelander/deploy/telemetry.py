@@ -57,8 +57,8 @@ class Telemetry:
             self.custom_mode = msg.custom_mode
         elif kind == "LOCAL_POSITION_NED":
             self.position_time = now
-            self.position = ned_to_enu([msg.x, msg.y, msg.z])
-            self.velocity = ned_to_enu([msg.vx, msg.vy, msg.vz])
+            self.position = ned_to_enu(np.array([msg.x, msg.y, msg.z]))
+            self.velocity = ned_to_enu(np.array([msg.vx, msg.vy, msg.vz]))
         elif kind == "ATTITUDE":
             self.attitude_time = now
             self.rotation = quat_to_mat(attitude_to_quat_enu(msg.roll, msg.pitch, msg.yaw))

@@ -66,18 +66,19 @@ class ObservationChannel:
     def keep(self, mask: np.ndarray) -> None:
         """Drop the rows where mask is False (batch compaction)."""
         self.noise, self.dropped = self.noise[mask], self.dropped[mask]
-        if self.buffer is not None:
+        if self.buffer is not None and self.last is not None:
             self.buffer, self.last = self.buffer[mask], self.last[mask]
 
     def __call__(self, tick: int, obs: np.ndarray) -> np.ndarray:
         """Observation [n, 4] delivered at control tick `tick` (0, 1, ... in order) given the true one [n, 4]."""
-        if self.buffer is None:
+        if self.buffer is None or self.last is None:
             self.buffer = np.repeat(obs[:, None], self.delay + 1, axis=1)
             self.last = obs
         self.buffer = np.concatenate([self.buffer[:, 1:], obs[:, None]], axis=1)
         fresh = self.buffer[:, 0] + self.noise[:, tick]
-        self.last = np.where(self.dropped[:, tick, None], self.last, fresh)
-        return self.last
+        last: np.ndarray = np.where(self.dropped[:, tick, None], self.last, fresh)
+        self.last = last
+        return last
 
 
 def gust_force(

@@ -133,7 +133,7 @@ def run_grid(
 
         def run(unit: tuple[VehicleConfig, list[EpisodeSpec]]) -> None:
             vehicle_cfg, chunk = unit
-            shared = {s: policy.fresh() for s in e.strategies if STRATEGIES[s].needs_policy}
+            shared = {s: policy.fresh() for s in e.strategies if policy is not None and STRATEGIES[s].needs_policy}
             chunk_traces = {j: Trace(spec) for j, spec in enumerate(chunk) if spec.seed < e.traces}
             simulate(
                 chunk, config, loaded[vehicle_cfg.name], vehicle_cfg, tracks, starts, shared, finish, chunk_traces, stop
@@ -223,6 +223,7 @@ def table_markdown(cells: list[dict], waves: list[str], vehicles: list[str], thr
 
 
 def write_traces(traces: list[Trace], path: Path) -> None:
+    """traces.csv: one row per control step of every traced episode."""
     with open(path, "w", newline="") as handle:
         writer = csv.writer(handle)
         columns = ["t", "h", "hdot", "v_ref", "tilt", "engaged", "contact"]

@@ -4,7 +4,7 @@ per-cell summary."""
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -46,7 +46,7 @@ def theta_bins(theta: Iterable[float], landed: Iterable[bool]) -> list[int]:
     return counts
 
 
-def summarise_cell(rows: list[Mapping[str, Any]]) -> dict[str, Any]:
+def summarise_cell(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
     """Success rate with its Wilson interval, theta_td percentiles and bins, and means of one cell's episodes."""
     n = len(rows)
     wins = sum(bool(r["success"]) for r in rows)
@@ -79,7 +79,7 @@ def summarise_cell(rows: list[Mapping[str, Any]]) -> dict[str, Any]:
     }
 
 
-def paired_test(rows: list[Mapping[str, Any]], reference: list[Mapping[str, Any]]) -> dict[str, Any]:
+def paired_test(rows: Sequence[Mapping[str, Any]], reference: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
     """Exact McNemar test of a strategy against the reference on the seeds both ran."""
     ours = {r["seed"]: bool(r["success"]) for r in rows}
     theirs = {r["seed"]: bool(r["success"]) for r in reference}

@@ -10,7 +10,7 @@ control rate, cascaded controller, one mj_step for the whole batch.
 from __future__ import annotations
 
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -90,6 +90,7 @@ class Trace:
     )
 
     def add(self, **values: float) -> None:
+        """Append one value per column."""
         for key, value in values.items():
             self.columns[key].append(float(value))
 
@@ -121,7 +122,7 @@ class EpisodeBatch:
         vehicle_cfg: VehicleConfig,
         tracks: dict[str, WaveTrajectory],
         starts: np.ndarray,
-        shared: dict[str, object],
+        shared: Mapping[str, object],
         pad_velocity: np.ndarray | None = None,
     ) -> None:
         e = config.eval
@@ -196,7 +197,7 @@ def simulate(
     vehicle_cfg: VehicleConfig,
     tracks: dict[str, WaveTrajectory],
     starts: np.ndarray,
-    shared: dict[str, object],
+    shared: Mapping[str, object],
     on_finish: Callable[[list[dict]], None],
     traces: dict[int, Trace] | None = None,
     stop: threading.Event | None = None,

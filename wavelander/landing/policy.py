@@ -102,7 +102,8 @@ def load_policy(path: str | None, output_dir: str) -> ExportedPolicy:
     try:
         meta = json.loads(meta_file.read_text())
     except (json.JSONDecodeError, UnicodeDecodeError) as error:
-        raise CheckpointError(f"{meta_file} is not valid JSON ({error.msg})", fix="re-export the policy") from None
+        reason = error.msg if isinstance(error, json.JSONDecodeError) else error.reason
+        raise CheckpointError(f"{meta_file} is not valid JSON ({reason})", fix="re-export the policy") from None
     required = ("action_clip", "control_dt", "rnn_num_layers", "rnn_hidden_dim", "obs_size")
     missing = [k for k in required if k not in meta]
     if missing:

@@ -32,6 +32,7 @@ class Record:
 
     @property
     def duration(self) -> float:
+        """Length of the record in seconds."""
         return float(self.time[-1])
 
 
@@ -53,8 +54,8 @@ def load_record(cfg: ReplayConfig) -> Record:
             f"{path.name} has none of the columns {', '.join(axes)} (it has: {', '.join(header) or 'nothing'})",
             fix="name the columns in wave.replay.heave_column / roll_column / pitch_column",
         )
-    has_time = cfg.time_column is not None and cfg.time_column in header
-    if not has_time and cfg.sample_rate_hz is None:
+    time_column = cfg.time_column if cfg.time_column in header else None
+    if time_column is None and cfg.sample_rate_hz is None:
         raise ConfigError(
             f"{path.name} has no time column '{cfg.time_column}' and no sample rate is given",
             fix="set wave.replay.time_column to its time column or wave.replay.sample_rate_hz",
@@ -67,11 +68,11 @@ def load_record(cfg: ReplayConfig) -> Record:
         ) from None
     if len(data) < 2 or not np.isfinite(data).all():
         raise ConfigError(f"{path.name} has fewer than two finite rows", fix="give a longer, complete record")
-    if has_time:
-        time = data[:, header.index(cfg.time_column)]
+    if time_column is not None:
+        time = data[:, header.index(time_column)]
         if np.any(np.diff(time) <= 0):
             raise ConfigError(f"{path.name}: time is not strictly increasing", fix="sort the record by time")
-    else:
+    elif cfg.sample_rate_hz is not None:
         time = np.arange(len(data)) / cfg.sample_rate_hz
     units = (HEAVE_TO_M[cfg.heave_unit],) + (1.0 if cfg.angle_unit == "rad" else np.pi / 180.0,) * 2
     pose = np.zeros((len(data), 3))
@@ -105,7 +106,7 @@ def replay_pose(cfg: ReplayConfig, dt: float, rngs: list[np.random.Generator], s
     spare = record.duration - needed
     if spare < 0:
         raise ConfigError(
-            f"{Path(cfg.path).name} lasts {record.duration:.1f} s of record; an episode needs {needed:.1f} s",
+            f"{Path(str(cfg.path)).name} lasts {record.duration:.1f} s of record; an episode needs {needed:.1f} s",
             fix="give a longer record, or lower eval.time_limit_s or wave.replay.time_scale",
         )
     t = dt * np.arange(steps + 1) / cfg.time_scale

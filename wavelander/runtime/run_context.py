@@ -16,7 +16,7 @@ from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from omegaconf import OmegaConf
@@ -159,8 +159,9 @@ def run_context(
             "run_dir": str(run_dir.resolve()),
         }
         tracker.start(config.tracking.experiment, label, tags, parent_run_id)
-        tracker.log_params(flatten(OmegaConf.to_container(structured, resolve=True)))
-        tracker.set_tags({f"version.{k}": v for k, v in origin["versions"].items()})
+        tracker.log_params(flatten(cast(dict[str, Any], OmegaConf.to_container(structured, resolve=True))))
+        versions = cast(dict[str, str], origin["versions"])
+        tracker.set_tags({f"version.{k}": v for k, v in versions.items()})
         tracker.log_artifact(run_dir / "config.yaml", None)
         tracker.log_artifact(run_dir / "provenance.json", None)
 

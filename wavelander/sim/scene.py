@@ -90,6 +90,7 @@ class BatchScene:
         self.xfrc[:, 3:] = mat_vec(rotation, wrench[:, 1:])
 
     def step(self) -> None:
+        """One mj_step of every model in the batch."""
         mujoco.mj_step(self.model, self.data)
 
 

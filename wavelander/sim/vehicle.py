@@ -105,9 +105,9 @@ def _menagerie_spec(cfg: VehicleConfig) -> mujoco.MjSpec:
         # Menagerie X2 issue #219: rotors 1 and 4 share a yaw sign. Diagonal rotors must share one instead.
         for j, actuator in enumerate(spec.actuators):
             x, y = model.site_pos[model.actuator_trnid[j, 0], :2]
-            gear = list(actuator.gear)
-            gear[5] = -abs(gear[5]) * np.sign(x * y)
-            actuator.gear = gear
+            flipped = list(actuator.gear)
+            flipped[5] = -abs(flipped[5]) * np.sign(x * y)
+            actuator.gear = flipped
     return spec
 
 

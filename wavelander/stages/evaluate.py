@@ -28,6 +28,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
     vehicle_names = [v.name for v in vehicles]
     cells = summarise(rows, config)
     simulated = sum(r["time_to_touchdown"] if r["landed"] else config.eval.time_limit_s for r in rows)
+    speed = simulated / wall if wall > 0 else None
     summary = {
         "seeds": config.eval.seeds,
         "master_seed": config.seed,
@@ -39,7 +40,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
         "episodes": len(rows),
         "wall_s": wall,
         "simulated_s": simulated,
-        "sim_s_per_wall_s": simulated / wall if wall > 0 else None,
+        "sim_s_per_wall_s": speed,
         "cells": cells,
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
@@ -54,7 +55,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
         )
     ctx.console.print(f"[bold]eval[/] {len(rows)} episodes in {wall:.1f} s ({simulated / max(wall, 1e-9):.0f} sim-s/s)")
     ctx.console.print((out / "table.md").read_text())
-    metrics = {"wall_s": wall, "sim_s_per_wall_s": summary["sim_s_per_wall_s"] or 0.0}
+    metrics: dict[str, float] = {"wall_s": wall, "sim_s_per_wall_s": speed or 0.0}
     for cell in cells:
         prefix = f"{cell['vehicle']}.{cell['wave']}.{cell['strategy']}"
         metrics[f"{prefix}.success_rate"] = cell["success_rate"]

@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 import json
+from functools import partial
+from typing import Any
 
 import numpy as np
 
 from wavelander.config import RootConfig
 from wavelander.deploy.commander import build_commander
 from wavelander.deploy.loop import fly_in_process, true_tag
-from wavelander.deploy.plant import CascadePlant
+from wavelander.deploy.plant import CascadePlant, Plant
 from wavelander.deploy.render import RenderScene, VideoWriter
 from wavelander.deploy.sim_endpoint import RenderedTag
 from wavelander.landing.episode import initial_conditions
@@ -32,25 +34,23 @@ def run(config: RootConfig, ctx: RunContext) -> None:
     video_path = ctx.run_dir / "render.mp4"
     video = VideoWriter(video_path, 2 * width, height, fps)
 
-    def show(plant: CascadePlant) -> None:
-        position, _, rotation, _ = plant.vehicle()
-        scene.show(position, rotation, *plant.pad())
+    def frame(plant: Plant, step: int, per_frame: int) -> None:
+        if step % per_frame == 0:
+            position, _, rotation, _ = plant.vehicle()
+            scene.show(position, rotation, *plant.pad())
+            video.add(np.hstack([scene.render("chase"), scene.render("onboard")]))
 
     measure = true_tag if perception == "state" else RenderedTag(config)
 
-    rows = []
+    rows: list[dict[str, Any]] = []
     try:
         for episode, (h0, x0, y0) in enumerate(initial_conditions(config, episodes)):
             plant = CascadePlant(config, h0, (x0, y0), episode, config.eval.time_limit_s)
             per_frame = max(1, round(1.0 / fps / plant.dt))
 
-            def frame(plant: CascadePlant, step: int, per_frame: int = per_frame) -> None:
-                if step % per_frame == 0:
-                    show(plant)
-                    video.add(np.hstack([scene.render("chase"), scene.render("onboard")]))
-
             commander.reset()
-            result = fly_in_process(plant, commander, cfg.tag_period_s, config.eval.time_limit_s, measure, frame)
+            film = partial(frame, per_frame=per_frame)
+            result = fly_in_process(plant, commander, cfg.tag_period_s, config.eval.time_limit_s, measure, film)
             errors = np.asarray(result.tag_errors)
             rows.append(
                 {

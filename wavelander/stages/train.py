@@ -39,17 +39,18 @@ def run(config: RootConfig, ctx: RunContext) -> None:
     final = best if best.is_file() else resolve_checkpoint(str(ctx.run_dir), config, prefer_best=False)
     exported = export_checkpoint(config, final, ctx.run_dir / "exported")
     ctx.log_artifact(exported, "exported")
+    wall = time.monotonic() - trainer.started
     summary = {
         "best_success": trainer.best_success,
         "best_iteration": trainer.best_iteration,
         "constant_descent_success": baseline,
         "iterations": config.ppo.max_iterations,
-        "wall_time_s": time.monotonic() - trainer.started,
+        "wall_time_s": wall,
         "exported_from": str(final),
         "exported_iteration": int(load_checkpoint(final)["iter"]),
     }
     (ctx.run_dir / "training_summary.json").write_text(json.dumps(summary, indent=2))
-    ctx.log_metrics({"Summary/best_success": trainer.best_success, "Summary/wall_time_s": summary["wall_time_s"]})
+    ctx.log_metrics({"Summary/best_success": trainer.best_success, "Summary/wall_time_s": wall})
     ctx.console.print(
         f"best validation success {trainer.best_success:.3f} at iteration {trainer.best_iteration} "
         f"(constant descent {baseline:.3f}); exported to {exported}"

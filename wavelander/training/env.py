@@ -30,6 +30,7 @@ env replays exactly.
 from __future__ import annotations
 
 from dataclasses import asdict
+from typing import cast
 
 import numpy as np
 import torch
@@ -106,7 +107,7 @@ class LandingEnv(VecEnv):
         contact = h <= 0.0
         time_out = (self.episode_length_buf >= self.max_episode_length) & ~contact
         terms = reward_terms(self.config.reward, h, hdot, tilt, contact, command, self.previous_command)
-        reward = sum(terms.values()) * (self.dt if cfg.reward_times_dt else 1.0)
+        reward = cast(torch.Tensor, sum(terms.values())) * (self.dt if cfg.reward_times_dt else 1.0)
         for term, value in terms.items():
             self.episode_sums[term] += value
         self.previous_command = command

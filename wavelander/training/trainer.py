@@ -168,6 +168,7 @@ class _Sink:
 
 
 def progress_bar(ctx: RunContext) -> Progress:
+    """The training progress bar on the run's console."""
     return Progress(
         TextColumn("[bold]train"),
         BarColumn(),

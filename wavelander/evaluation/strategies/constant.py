@@ -14,4 +14,5 @@ class ConstantDescent(Strategy):
     name = "constant"
 
     def command(self, rows: np.ndarray, obs: np.ndarray) -> np.ndarray:
+        """-descent_speed for every row."""
         return np.full(len(rows), -self.config.eval.constant.descent_speed)

@@ -117,10 +117,12 @@ class Oracle(Strategy):
         self.next_plan = np.zeros(n)
 
     def engage(self, rows: np.ndarray) -> None:
+        """Drop the rows' plans so that they plan at once."""
         self.plan[rows] = np.nan
         self.next_plan[rows] = -np.inf
 
     def keep(self, mask: np.ndarray) -> None:
+        """Drop the rows where mask is False, with their pad motion and plans."""
         super().keep(mask)
         self.future.pose = self.future.pose[mask]
         self.plan = self.plan[mask]
@@ -141,6 +143,7 @@ class Oracle(Strategy):
         return max(int((end - now) / self.dt + 1e-9), 0)
 
     def command(self, rows: np.ndarray, obs: np.ndarray) -> np.ndarray:
+        """Track each row's hold-then-dive plan, re-planning every replan_s until the dive is committed."""
         c, now, limit = self.cfg, self.future.time, self.config.env.action_clip
         pose = self.future.pose[rows]
         z = pose[:, min(round(now / self.future.dt), pose.shape[1] - 1), 0] + obs[:, 0]

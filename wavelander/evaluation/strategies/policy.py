@@ -23,11 +23,14 @@ class PolicyStrategy(Strategy):
         self.policy.reset(n)
 
     def engage(self, rows: np.ndarray) -> None:
+        """Zero the GRU state of the rows that engage."""
         self.policy.reset_rows(rows)
 
     def keep(self, mask: np.ndarray) -> None:
+        """Drop the rows where mask is False, with their GRU state."""
         super().keep(mask)
         self.policy.keep(mask)
 
     def command(self, rows: np.ndarray, obs: np.ndarray) -> np.ndarray:
+        """The exported policy's command for the rows."""
         return self.policy.act(obs, rows)

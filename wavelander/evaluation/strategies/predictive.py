@@ -96,6 +96,7 @@ class Predictive(Strategy):
         self.committed = np.zeros(n, dtype=bool)
 
     def engage(self, rows: np.ndarray) -> None:
+        """Start the rows' tilt history and plan afresh."""
         self.history[rows] = 0.0
         self.count[rows] = 0
         self.next_plan[rows] = round(self.cfg.min_history_s / self.dt)
@@ -103,11 +104,13 @@ class Predictive(Strategy):
         self.committed[rows] = False
 
     def keep(self, mask: np.ndarray) -> None:
+        """Drop the rows where mask is False, with their histories and plans."""
         super().keep(mask)
         for name in ("history", "count", "next_plan", "go_at", "committed"):
             setattr(self, name, getattr(self, name)[mask])
 
     def command(self, rows: np.ndarray, obs: np.ndarray) -> np.ndarray:
+        """Hold until the predicted calm window, then descend to arrive inside it."""
         c = self.cfg
         self.history[rows] = np.roll(self.history[rows], -1, axis=1)
         self.history[rows, -1] = obs[:, 2]

@@ -24,4 +24,5 @@ class WaitCalm(Strategy):
     name = "wait_calm"
 
     def command(self, rows: np.ndarray, obs: np.ndarray) -> np.ndarray:
+        """wait_calm_command on the rows' observations."""
         return wait_calm_command(obs, self.config.eval.wait_calm, self.config.env.action_clip)
