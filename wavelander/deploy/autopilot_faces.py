@@ -113,9 +113,11 @@ class AutopilotFace:
         raise NotImplementedError
 
     def mode_name(self, custom_mode: int) -> str:
+        """The mode's name as this autopilot spells it."""
         raise NotImplementedError
 
     def setpoint(self, msg: object, r_ned_frd: np.ndarray, yaw: float) -> SetpointVerdict:
+        """This autopilot's verdict on a SET_POSITION_TARGET_LOCAL_NED (see AutopilotFace)."""
         raise NotImplementedError
 
     def auto_disarm_s(self, custom_mode: int) -> float:
@@ -149,9 +151,11 @@ class Px4Face(AutopilotFace):
     streams_home = True
 
     def mode_from_command(self, param2: float, param3: float) -> int:
+        """PX4's or ArduCopter's custom_mode for a DO_SET_MODE request (see AutopilotFace)."""
         return px4_mode(int(param2), int(param3))
 
     def mode_name(self, custom_mode: int) -> str:
+        """The mode's name as this autopilot spells it."""
         main, sub = (custom_mode >> 16) & 0xFF, (custom_mode >> 24) & 0xFF
         return {
             self.offboard_mode: "OFFBOARD",
@@ -161,6 +165,7 @@ class Px4Face(AutopilotFace):
         }.get(custom_mode, f"main {main} sub {sub}")
 
     def setpoint(self, msg: object, r_ned_frd: np.ndarray, yaw: float) -> SetpointVerdict:
+        """This autopilot's verdict on a SET_POSITION_TARGET_LOCAL_NED (see AutopilotFace)."""
         mask = msg.type_mask
         if msg.coordinate_frame == mavlink.MAV_FRAME_LOCAL_NED:
             rotation = np.eye(3)
@@ -181,6 +186,7 @@ class Px4Face(AutopilotFace):
         return SetpointVerdict(_frame_velocity(msg, rotation))
 
     def auto_disarm_s(self, custom_mode: int) -> float:
+        """This autopilot's auto-disarm delay after touchdown (see AutopilotFace)."""
         return PX4_DISARM_LAND_S
 
 
@@ -205,13 +211,16 @@ class ArduCopterFace(AutopilotFace):
     )
 
     def mode_from_command(self, param2: float, param3: float) -> int:
+        """PX4's or ArduCopter's custom_mode for a DO_SET_MODE request (see AutopilotFace)."""
         return int(param2)
 
     def mode_name(self, custom_mode: int) -> str:
+        """The mode's name as this autopilot spells it."""
         modes = mavlink.enums["COPTER_MODE"]
         return modes[custom_mode].name.removeprefix("COPTER_MODE_") if custom_mode in modes else f"mode {custom_mode}"
 
     def setpoint(self, msg: object, r_ned_frd: np.ndarray, yaw: float) -> SetpointVerdict:
+        """This autopilot's verdict on a SET_POSITION_TARGET_LOCAL_NED (see AutopilotFace)."""
         mask = msg.type_mask
         if msg.coordinate_frame not in self.frames:
             return SetpointVerdict(None, f"coordinate frame {msg.coordinate_frame} not accepted", stops_vehicle=True)
@@ -229,6 +238,7 @@ class ArduCopterFace(AutopilotFace):
         return SetpointVerdict(_frame_velocity(msg, yaw_rotation(yaw) if body else np.eye(3)))
 
     def auto_disarm_s(self, custom_mode: int) -> float:
+        """This autopilot's auto-disarm delay after touchdown (see AutopilotFace)."""
         return 0.0 if custom_mode == self.land_mode else ARDUCOPTER_DISARM_DELAY_S
 
 
