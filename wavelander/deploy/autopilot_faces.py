@@ -20,6 +20,7 @@ setpoint, so those are refused with a STATUSTEXT that names sim-mavlink, not the
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -83,8 +84,8 @@ class SetpointVerdict:
     """ArduCopter answers an unusable GUIDED target by stopping (hold); PX4 drops the message."""
 
 
-def _frame_velocity(msg: object, rotation: np.ndarray) -> np.ndarray:
-    return rotation @ np.array([msg.vx, msg.vy, msg.vz], dtype=float)
+def _frame_velocity(msg: Any, rotation: np.ndarray) -> np.ndarray:
+    return rotation @ np.array([msg.vx, msg.vy, msg.vz], dtype=np.float64)
 
 
 def yaw_rotation(yaw: float) -> np.ndarray:
@@ -116,7 +117,7 @@ class AutopilotFace:
         """The mode's name as this autopilot spells it."""
         raise NotImplementedError
 
-    def setpoint(self, msg: object, r_ned_frd: np.ndarray, yaw: float) -> SetpointVerdict:
+    def setpoint(self, msg: Any, r_ned_frd: np.ndarray, yaw: float) -> SetpointVerdict:
         """This autopilot's verdict on a SET_POSITION_TARGET_LOCAL_NED (see AutopilotFace)."""
         raise NotImplementedError
 
@@ -164,7 +165,7 @@ class Px4Face(AutopilotFace):
             self.initial_mode: "POSCTL",
         }.get(custom_mode, f"main {main} sub {sub}")
 
-    def setpoint(self, msg: object, r_ned_frd: np.ndarray, yaw: float) -> SetpointVerdict:
+    def setpoint(self, msg: Any, r_ned_frd: np.ndarray, yaw: float) -> SetpointVerdict:
         """This autopilot's verdict on a SET_POSITION_TARGET_LOCAL_NED (see AutopilotFace)."""
         mask = msg.type_mask
         if msg.coordinate_frame == mavlink.MAV_FRAME_LOCAL_NED:
@@ -219,7 +220,7 @@ class ArduCopterFace(AutopilotFace):
         modes = mavlink.enums["COPTER_MODE"]
         return modes[custom_mode].name.removeprefix("COPTER_MODE_") if custom_mode in modes else f"mode {custom_mode}"
 
-    def setpoint(self, msg: object, r_ned_frd: np.ndarray, yaw: float) -> SetpointVerdict:
+    def setpoint(self, msg: Any, r_ned_frd: np.ndarray, yaw: float) -> SetpointVerdict:
         """This autopilot's verdict on a SET_POSITION_TARGET_LOCAL_NED (see AutopilotFace)."""
         mask = msg.type_mask
         if msg.coordinate_frame not in self.frames:

@@ -109,7 +109,8 @@ class MavlinkEndpoint:
         self.rng = np.random.default_rng(seed)
         self.conn = open_connection(cfg.connect, system=1, component=M.MAV_COMP_ID_AUTOPILOT1)
         self.face = face(cfg.autopilot)
-        self.origin = tuple(float(c) for c in cfg.origin)
+        lat, lon, alt = (float(c) for c in cfg.origin)
+        self.origin = (lat, lon, alt)
         self.armed = cfg.start_armed
         self.custom_mode = self.face.initial_mode
         self.setpoint = np.zeros(3)
@@ -246,7 +247,7 @@ class MavlinkEndpoint:
         command = msg.command
         param1, param2, param3 = (_number(getattr(msg, f"param{i}")) for i in (1, 2, 3))
         if command == M.MAV_CMD_DO_SET_MODE:
-            return self._set_mode(param1, self.face.mode_from_command(param2, param3), t)
+            return self._set_mode(int(param1), self.face.mode_from_command(param2, param3), t)
         if command == M.MAV_CMD_NAV_LAND:
             self.custom_mode = self.face.land_mode
             return M.MAV_RESULT_ACCEPTED
@@ -494,7 +495,7 @@ def write_report(report: EndpointReport, ctx: Any) -> dict:
     }
     path = ctx.run_dir / "endpoint.json"
     path.write_text(json.dumps(summary, indent=2))
-    metrics = {k: float(v) for k, v in summary.items() if isinstance(v, int)}
+    metrics = {k: float(v) for k, v in summary.items() if isinstance(v, int | float)}
     if report.touchdown is not None:
         metrics.update({f"td_{k}": float(v) for k, v in report.touchdown.items() if not isinstance(v, str)})
     ctx.log_metrics(metrics)
