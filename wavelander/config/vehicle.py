@@ -59,3 +59,30 @@ class VehicleConfig:
     """Largest tilt of the desired thrust direction z_des from vertical."""
     min_vertical_accel: float = bounded(2.0, gt=0.0)
     """Floor of the desired vertical acceleration (m/s^2, thrust above free fall) so z_des never points down."""
+    hover_thrust_estimation: bool = True
+    """Estimate the hover thrust in flight (a one-state Kalman filter in the manner of PX4's
+    mc_hover_thrust_estimator) and scale the collective thrust by it; False: the nominal mass's hover thrust."""
+    hover_thrust_err_init: float = bounded(0.5, gt=0.0)
+    """1-sigma initial uncertainty of the hover thrust, as a fraction of the nominal one (PX4 HTE_HT_ERR_INIT is
+    0.1 of full thrust, about 0.2 of a hover thrust of 0.5; wider here to cover payloads of -50 % to +60 %)."""
+    hover_thrust_noise: float = bounded(0.0072, gt=0.0)
+    """Process noise of the hover thrust, as a fraction of the nominal one per second (PX4 HTE_HT_NOISE, 0.0036
+    of full thrust per second, at a hover thrust of 0.5)."""
+    hover_accel_noise: float = bounded(1.0, gt=0.0)
+    """1-sigma noise of the measured vertical acceleration, in m/s^2 (PX4 learns it online within 1-20 m/s^2;
+    fixed at its floor here, where the velocity comes from the simulator without vibration)."""
+    hover_accel_gate: float = bounded(3.0, gt=0.0)
+    """Innovation gate of the acceleration fusion, in standard deviations (PX4 HTE_ACC_GATE)."""
+    hover_thrust_range: list[float] = bounded([0.3, 3.0], gt=0.0)
+    """Smallest and largest hover thrust the estimate may take, as multiples of the nominal mass's (PX4
+    HTE_THR_RANGE); the largest is also capped at what the actuators can give."""
+    min_thrust_to_weight: float = bounded(1.1, gt=0.0)
+    """An evaluation refuses a vehicle whose actuators give less than this multiple of its true weight (it could
+    not hover and manoeuvre, only sink or sit)."""
+
+    def check(self) -> tuple[list[str], str] | None:
+        """The hover-thrust range is a [low, high] pair."""
+        low_high = self.hover_thrust_range
+        if len(low_high) != 2 or low_high[0] >= low_high[1]:
+            return ["hover_thrust_range"], "hover_thrust_range must be [low, high] with low < high"
+        return None

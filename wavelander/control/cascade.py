@@ -5,6 +5,13 @@ compensation -> desired acceleration; thrust direction z_des = a_des / |a_des| u
 attitude control (Lee et al., 2010) -> body torques and collective thrust; a mixer to actuator commands that
 keeps thrust and roll/pitch ahead of yaw when the actuators saturate. Everything runs every physics step; the
 vertical velocity reference comes from the strategy at the control rate.
+
+The collective thrust is the desired acceleration times the estimated mass, Th / g, where Th is the hover thrust
+learnt in flight (wavelander.control.hover_thrust), so the loop behaves the same at any payload. The integrators
+do not wind up under saturation, as in PX4's PositionControl::_velocityControl: the vertical velocity integral
+stops while the thrust is at a limit and the error pushes further into it (conditional integration); the
+horizontal one is fed back the part of the acceleration the tilt limit cut (back-calculation, gain 2 / kp,
+Rundqwist 1990); the lateral position integral stops while the lateral speed limit is active.
 """
 
 from __future__ import annotations
@@ -14,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wavelander.config.vehicle import VehicleConfig
+from wavelander.control.hover_thrust import HoverThrustEstimator, HoverThrustSettings
 from wavelander.sim.rotation import cross, mat_vec
 from wavelander.sim.vehicle import Vehicle
 
@@ -35,6 +43,7 @@ class Gains:
     att_kw: np.ndarray
     tan_tilt_limit: float
     min_vertical_accel: float
+    hover: HoverThrustSettings
 
     @classmethod
     def from_config(cls, cfg: VehicleConfig) -> Gains:
@@ -51,19 +60,20 @@ class Gains:
             att_kw=np.array(cfg.att_kw, dtype=float),
             tan_tilt_limit=float(np.tan(np.radians(cfg.tilt_limit_deg))),
             min_vertical_accel=cfg.min_vertical_accel,
+            hover=HoverThrustSettings.from_config(cfg),
         )
 
 
 def lateral_velocity_reference(
     error: np.ndarray, error_rate: np.ndarray, integral: np.ndarray, target_velocity: np.ndarray, gains: Gains
-) -> np.ndarray:
+) -> tuple[np.ndarray, np.ndarray]:
     """SE(2) PID v_ref_xy = Kp e + Ki int(e) + Kd de/dt (+ the pad's own velocity, scaled by
-    lateral_feedforward) [B, 2], its norm limited to lateral_speed_max."""
+    lateral_feedforward) [B, 2], its norm limited to lateral_speed_max; and where that limit is active [B]."""
     kp, ki, kd = gains.lateral
     v = kp * error + ki * integral + kd * error_rate + gains.lateral_feedforward * target_velocity
     norm = np.sqrt(v[:, 0] ** 2 + v[:, 1] ** 2)
     scale = np.minimum(1.0, gains.lateral_speed_max / np.maximum(norm, 1e-12))
-    return v * scale[:, None]
+    return v * scale[:, None], scale < 1.0
 
 
 def desired_acceleration(
@@ -108,6 +118,39 @@ def attitude_torque(
     return mat_vec(j, alpha) + cross(omega, mat_vec(j, omega))
 
 
+def velocity_integral_step(
+    error: np.ndarray,
+    a_des: np.ndarray,
+    a_limited: np.ndarray,
+    thrust_high: np.ndarray,
+    thrust_low: np.ndarray,
+    gains: Gains,
+) -> np.ndarray:
+    """ki * e_v, the rate of the velocity integral [B, 3], with PX4's anti-windup: the vertical part is zero
+    while the thrust sits at its upper (thrust_high [B]) or lower (thrust_low [B]) limit and the error asks for
+    more of it; the horizontal error is reduced by 2 / kp times the acceleration the tilt limit cut off."""
+    e = error.copy()
+    e[:, :2] -= (2.0 / np.maximum(gains.vel_kp[:2], 1e-12)) * (a_des[:, :2] - a_limited[:, :2])
+    e[:, 2] = np.where((thrust_high & (e[:, 2] > 0)) | (thrust_low & (e[:, 2] < 0)), 0.0, e[:, 2])
+    return gains.vel_ki * e
+
+
+def max_collective_thrust(vehicle: Vehicle) -> float:
+    """The largest collective thrust (N) the actuators give with no torque."""
+    per_thrust = vehicle.allocation_inverse[:, 0]
+    positive = per_thrust > 0
+    return float(np.min(vehicle.ctrl_max[positive] / per_thrust[positive])) if positive.any() else float("inf")
+
+
+def thrust_along_body_z(ctrl: np.ndarray, vehicle: Vehicle) -> np.ndarray:
+    """Collective thrust [B] (N) that actuator commands [B, nu] give, summed actuator by actuator (as the scene
+    does) so that each row depends on its own commands only."""
+    out = np.zeros(ctrl.shape[0])
+    for j in range(ctrl.shape[1]):
+        out += ctrl[:, j] * vehicle.allocation[0, j]
+    return out
+
+
 def _largest_step(base: np.ndarray, direction: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     """Largest s in [0, 1] with lo <= base + s * direction <= hi for every actuator, per row [B]."""
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -125,9 +168,7 @@ def mix(thrust: np.ndarray, torque: np.ndarray, vehicle: Vehicle) -> np.ndarray:
     inv = vehicle.allocation_inverse
     lo, hi = vehicle.ctrl_min, vehicle.ctrl_max
     per_thrust = inv[:, 0]
-    positive = per_thrust > 0
-    t_max = np.min(hi[positive] / per_thrust[positive]) if positive.any() else np.inf
-    base = np.clip(thrust, 0.0, t_max)[:, None] * per_thrust
+    base = np.clip(thrust, 0.0, max_collective_thrust(vehicle))[:, None] * per_thrust
     roll_pitch = torque[:, 0, None] * inv[:, 1] + torque[:, 1, None] * inv[:, 2]
     base = base + _largest_step(base, roll_pitch, lo, hi)[:, None] * roll_pitch
     yaw = torque[:, 2, None] * inv[:, 3]
@@ -136,24 +177,37 @@ def mix(thrust: np.ndarray, torque: np.ndarray, vehicle: Vehicle) -> np.ndarray:
 
 
 class CascadedController:
-    """Integrator state of B episodes and the full cascade from vehicle and pad state to actuator commands."""
+    """Integrator and estimator state of B episodes and the full cascade from vehicle and pad state to actuator
+    commands. `vehicle` is the nominal vehicle; the true one may be lighter or heavier (the hover-thrust estimate
+    learns by how much)."""
 
     def __init__(self, vehicle: Vehicle, gains: Gains, n: int, dt: float, gravity: float = 9.81) -> None:
         self.vehicle = vehicle
         self.gains = gains
         self.dt = dt
         self.gravity = gravity
+        self.max_thrust = max_collective_thrust(vehicle)
+        self.hover = HoverThrustEstimator(gains.hover, n, vehicle.mass * gravity, self.max_thrust, gravity)
         self.lateral_integral = np.zeros((n, 2))
         self.vel_integral = np.zeros((n, 3))
         self.previous_vel_error = np.zeros((n, 3))
+        self.previous_velocity_z = np.zeros(n)
+        self.previous_thrust_z = np.zeros(n)
         self.started = np.zeros(n, dtype=bool)
 
     def keep(self, mask: np.ndarray) -> None:
         """Drop the episodes where mask is False (batch compaction)."""
-        self.lateral_integral = self.lateral_integral[mask]
-        self.vel_integral = self.vel_integral[mask]
-        self.previous_vel_error = self.previous_vel_error[mask]
-        self.started = self.started[mask]
+        self.hover.keep(mask)
+        for name in (
+            "lateral_integral", "vel_integral", "previous_vel_error", "previous_velocity_z", "previous_thrust_z",
+            "started",
+        ):  # fmt: skip
+            setattr(self, name, getattr(self, name)[mask])
+
+    @property
+    def mass_estimate(self) -> np.ndarray:
+        """The mass [B] (kg) the collective thrust is scaled by: estimated hover thrust / g."""
+        return self.hover.thrust / self.gravity
 
     def __call__(
         self,
@@ -168,25 +222,42 @@ class CascadedController:
         """Actuator commands [B, nu] for one physics step.
 
         position, velocity: world [B, 3] of the body origin; rotation: body-to-world [B, 3, 3]; omega: body-frame
-        angular velocity [B, 3]; target_xy, target_vxy: pad centre and its velocity [B, 2]; v_ref_z: [B].
+        angular velocity [B, 3]; target_xy, target_vxy: pad centre and its velocity [B, 2]; v_ref_z: [B]. The
+        vertical acceleration since the previous call, against the vertical thrust given then, updates the
+        hover-thrust estimate first.
         """
         g, dt = self.gains, self.dt
+        accel_z = (velocity[:, 2] - self.previous_velocity_z) / dt
+        self.hover.update(accel_z, self.previous_thrust_z, dt, self.started)
         error_xy = target_xy - position[:, :2]
-        self.lateral_integral = np.clip(
-            self.lateral_integral + error_xy * dt, -g.lateral_integral_max, g.lateral_integral_max
+        v_xy, speed_limited = lateral_velocity_reference(
+            error_xy, target_vxy - velocity[:, :2], self.lateral_integral, target_vxy, g
         )
-        v_xy = lateral_velocity_reference(error_xy, target_vxy - velocity[:, :2], self.lateral_integral, target_vxy, g)
         v_ref = np.concatenate([v_xy, v_ref_z[:, None]], axis=1)
         error_v = v_ref - velocity
-        self.vel_integral = np.clip(
-            self.vel_integral + g.vel_ki * error_v * dt, -g.vel_integral_max, g.vel_integral_max
-        )
         error_rate = np.where(self.started[:, None], (error_v - self.previous_vel_error) / dt, 0.0)
-        self.previous_vel_error = error_v
-        self.started[:] = True
-        a_des = limit_tilt(desired_acceleration(error_v, self.vel_integral, error_rate, g, self.gravity), g)
-        z_des = a_des / np.linalg.norm(a_des, axis=-1, keepdims=True)
+        a_des = desired_acceleration(error_v, self.vel_integral, error_rate, g, self.gravity)
+        a_limited = limit_tilt(a_des, g)
+        z_des = a_limited / np.linalg.norm(a_limited, axis=-1, keepdims=True)
         body_z = rotation[:, :, 2]
-        thrust = self.vehicle.mass * np.maximum((a_des * body_z).sum(-1), 0.0)
+        along_body_z = (a_limited * body_z).sum(-1)
+        thrust = self.mass_estimate * np.maximum(along_body_z, 0.0)
         torque = attitude_torque(rotation, omega, desired_rotation(z_des), self.vehicle.inertia, g)
-        return mix(thrust, torque, self.vehicle)
+        ctrl = mix(thrust, torque, self.vehicle)
+        thrust_high = thrust >= self.max_thrust
+        thrust_low = (a_des[:, 2] <= g.min_vertical_accel) | (along_body_z <= 0.0)
+        self.vel_integral = np.clip(
+            self.vel_integral + velocity_integral_step(error_v, a_des, a_limited, thrust_high, thrust_low, g) * dt,
+            -g.vel_integral_max,
+            g.vel_integral_max,
+        )
+        self.lateral_integral = np.where(
+            speed_limited[:, None],
+            self.lateral_integral,
+            np.clip(self.lateral_integral + error_xy * dt, -g.lateral_integral_max, g.lateral_integral_max),
+        )
+        self.previous_vel_error = error_v
+        self.previous_velocity_z = velocity[:, 2].copy()
+        self.previous_thrust_z = thrust_along_body_z(ctrl, self.vehicle) * body_z[:, 2]
+        self.started[:] = True
+        return ctrl
