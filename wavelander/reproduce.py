@@ -3,6 +3,8 @@
 It runs the evaluation stage's grid (both vehicles x 30/40/60 deg x WaveLander and constant descent x paired
 seeds) inside its own run context, then writes reproduction.md: measured success with Wilson intervals next to
 the paper's numbers, each method's margin over constant descent next to the paper's margin, and the paired test.
+With --extended it runs the extended grid, then the same grid again under each of EXTENDED_DISTURBANCES (in
+subfolders disturbance_<name>/), and writes one extended.md with a table per run.
 """
 
 from __future__ import annotations
@@ -11,8 +13,9 @@ import dataclasses
 import json
 from typing import Any
 
+from wavelander.config import compose
 from wavelander.config.root import RootConfig
-from wavelander.evaluation.stage import evaluate
+from wavelander.evaluation.stage import cell_configs, evaluate, run_grid, summarise
 from wavelander.policies import shipped_policy
 from wavelander.run_context import RunContext
 
@@ -23,6 +26,9 @@ PAPER_TABLE: dict[tuple[str, str], dict[str, float]] = {
     ("wavelander", "x2"): {"30deg": 0.76, "40deg": 0.54, "60deg": 0.30},
 }
 """The paper's Table II: success (theta_td <= 0.10 rad) per (method, vehicle) and bound."""
+EXTENDED_DISTURBANCES = ("mass_light", "mass_heavy")
+"""Disturbance presets (conf/disturbance/) that `reproduce --extended` runs the grid under, after the undisturbed
+run: a vehicle 0.6x and 1.45x its nominal mass."""
 
 
 def _cell(cells: list[dict[str, Any]], strategy: str, vehicle: str, wave: str) -> dict[str, Any] | None:
@@ -101,11 +107,11 @@ def reproduction_markdown(rows: list[dict[str, Any]], summary: dict[str, Any], p
     return "\n".join(lines) + "\n"
 
 
-def extended_markdown(summary: dict[str, Any]) -> str:
+def extended_markdown(summary: dict[str, Any], title: str = "# Extended comparison") -> str:
     """Every strategy per (vehicle, wave): success with interval, fraction of the oracle, paired p vs constant."""
     strategies = [s for s in summary["strategies"] if s != "oracle"] + ["oracle"] * ("oracle" in summary["strategies"])
     lines = [
-        f"# Extended comparison ({summary['seeds']} paired seeds per cell)",
+        f"{title} ({summary['seeds']} paired seeds per cell)",
         "",
         "Each entry: success [Wilson 95 % interval], fraction of the oracle's success in the same cell, and the "
         "exact paired McNemar p against constant descent. The oracle knows the pad's future: an upper bound.",
@@ -132,6 +138,25 @@ def extended_markdown(summary: dict[str, Any]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def disturbed_summary(config: RootConfig, ctx: RunContext, name: str) -> dict[str, Any]:
+    """Run the grid under disturbance preset `name` into ctx.run_dir/disturbance_<name>/ and summarise it."""
+    disturbance = compose([f"disturbance={name}"]).eval.disturbance
+    disturbed = dataclasses.replace(config, eval=dataclasses.replace(config.eval, disturbance=disturbance))
+    out = ctx.run_dir / f"disturbance_{name}"
+    out.mkdir(exist_ok=True)
+    vehicles, waves = cell_configs(disturbed, list(getattr(ctx, "overrides", [])))
+    rows, _, _ = run_grid(disturbed, vehicles, waves, out, ctx.console)
+    summary = {
+        "seeds": config.eval.seeds,
+        "vehicles": [v.name for v in vehicles],
+        "waves": [w.name for w in waves],
+        "strategies": list(config.eval.strategies),
+        "cells": summarise(rows, disturbed),
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    return summary
+
+
 def reproduce(config: RootConfig, ctx: RunContext, extended: bool = False) -> None:
     """Run the grid with the shipped policy (or --policy) and write reproduction.md (or extended.md) and json."""
     policy = config.eval.policy or str(shipped_policy())
@@ -139,7 +164,10 @@ def reproduce(config: RootConfig, ctx: RunContext, extended: bool = False) -> No
     evaluate(config, ctx)
     summary = json.loads((ctx.run_dir / "summary.json").read_text())
     if extended:
-        (ctx.run_dir / "extended.md").write_text(extended_markdown(summary))
+        sections = [extended_markdown(summary)]
+        for name in EXTENDED_DISTURBANCES:
+            sections.append(extended_markdown(disturbed_summary(config, ctx, name), f"## disturbance={name}"))
+        (ctx.run_dir / "extended.md").write_text("\n".join(sections))
         ctx.console.print((ctx.run_dir / "extended.md").read_text())
         ctx.log_artifact(ctx.run_dir / "extended.md")
         return

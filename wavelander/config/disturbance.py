@@ -35,7 +35,8 @@ class DisturbanceConfig:
     gust_start_max_s: float = bounded(8.0, ge=0.0)
     """Latest gust onset, in seconds."""
     mass_scale: float = bounded(1.0, gt=0.0, le=3.0)
-    """True vehicle mass and inertia x this; the controller keeps the nominal values (training covers 0.7-1.3)."""
+    """True vehicle mass and inertia x this; the controller starts from the nominal values and learns the hover
+    thrust in flight (training covers 0.7-1.3; below vehicle.min_thrust_to_weight the evaluation refuses)."""
 
     def check(self) -> tuple[list[str], str] | None:
         """The gust onset range must not be inverted."""

@@ -5,8 +5,9 @@
 - gust_force: a horizontal "1-cosine" discrete gust (the shape of the discrete-gust requirements, e.g. MIL-F-8785C
   and EASA CS-25.341), F(t) = m a_peak (1 - cos(2 pi (t - t0) / T)) / 2 for t0 <= t <= t0 + T, from a per-episode
   direction and onset.
-- scaled_vehicle: the vehicle the physics simulates when its true mass is off the nominal one the controller uses
-  (mass and inertia scaled together, as for a uniformly denser airframe or a payload at the centre of mass).
+- scaled_vehicle: the vehicle the physics simulates when its true mass is off the nominal one the controller
+  starts from (mass and inertia scaled together, as for a uniformly denser airframe or a payload at the centre
+  of mass); the controller's hover-thrust estimate learns the true weight in flight.
 - Each episode's draws (noise, drop-outs, gust onset and direction) come from its own generator, the third child
   of SeedSequence([seed, episode]) (the protocol's initial-state and noise streams are the first two), so a
   disturbance never shifts another stream and the same seed meets the same disturbance under every strategy.

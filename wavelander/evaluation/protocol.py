@@ -19,7 +19,7 @@ from wavelander.attitude import quat_from_roll_pitch, tilt_from_quat
 from wavelander.config import RootConfig
 from wavelander.config.vehicle import VehicleConfig
 from wavelander.config.wave import WaveConfig
-from wavelander.control.cascade import CascadedController, Gains
+from wavelander.control.cascade import CascadedController, Gains, max_collective_thrust
 from wavelander.errors import ConfigError
 from wavelander.evaluation.baselines import PadFuture
 from wavelander.evaluation.disturbances import (
@@ -107,6 +107,19 @@ def check_rates(config: RootConfig, wave_dt: float) -> tuple[int, int]:
             )
         ratios.append(ratio)
     return ratios[0], ratios[1]
+
+
+def check_can_hover(vehicle: Vehicle, vehicle_cfg: VehicleConfig, mass_scale: float, gravity: float = 9.81) -> None:
+    """A vehicle whose actuators cannot lift its true weight with a margin (vehicle.min_thrust_to_weight) could
+    only sink or sit out the episode: refuse it before any episode flies."""
+    ratio = max_collective_thrust(vehicle) / (vehicle.mass * mass_scale * gravity)
+    if ratio < vehicle_cfg.min_thrust_to_weight:
+        heaviest = max_collective_thrust(vehicle) / (vehicle.mass * gravity * vehicle_cfg.min_thrust_to_weight)
+        raise ConfigError(
+            f"vehicle {vehicle.name} cannot hover at eval.disturbance.mass_scale={mass_scale:g}: its thrust-to-weight "
+            f"ratio is {ratio:.2f}, below vehicle.min_thrust_to_weight={vehicle_cfg.min_thrust_to_weight:g}",
+            fix=f"use eval.disturbance.mass_scale <= {heaviest:.2f} for {vehicle.name}, or a vehicle with more thrust",
+        )
 
 
 def wave_track(seed: int, cfg: WaveConfig, seeds: int, duration: float) -> WaveTrack:
@@ -200,6 +213,7 @@ class EpisodeBatch:
         self.channel = ObservationChannel(latency_ticks(e.disturbance, config.control_dt), draws)
         self.gust_start = np.array([d.gust_start for d in draws])
         self.gust_direction = np.array([d.gust_direction for d in draws])
+        check_can_hover(vehicle, vehicle_cfg, e.disturbance.mass_scale)
         self.physical = scaled_vehicle(vehicle, e.disturbance.mass_scale)
         self.engaged = np.zeros(n, dtype=bool)
         self.aligned_ticks = np.zeros(n, dtype=int)
