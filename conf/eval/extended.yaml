@@ -1,5 +1,6 @@
 # Beyond the paper: every strategy, both vehicles, the paper's bounds and the ship-like / out-of-band presets
-# (never used in training), on 20 paired seeds. Disturbances run as separate evaluations: disturbance=NAME.
+# (never used in training), on 20 paired seeds. Disturbances run as separate evaluations: disturbance=NAME;
+# `wavelander reproduce --extended` also runs this grid under disturbance=mass_light and mass_heavy.
 name: extended
 seeds: 20
 strategies: [wavelander, constant, wait_calm, predictive, oracle]
