@@ -7,7 +7,9 @@ keeps thrust and roll/pitch ahead of yaw when the actuators saturate. Everything
 vertical velocity reference comes from the strategy at the control rate.
 
 The collective thrust is the desired acceleration times the estimated mass, Th / g, where Th is the hover thrust
-learnt in flight (wavelander.control.hover_thrust), so the loop behaves the same at any payload. The integrators
+learnt in flight (wavelander.control.hover_thrust), so the loop behaves the same at any payload. (PX4 hands the
+velocity integral over to a new estimate, PositionControl::updateHoverThrust; here the estimate runs from the
+first step of flight, before the integral holds anything, so the thrust takes it as it is.) The integrators
 do not wind up under saturation, as in PX4's PositionControl::_velocityControl: the vertical velocity integral
 stops while the thrust is at a limit and the error pushes further into it (conditional integration); the
 horizontal one is fed back the part of the acceleration the tilt limit cut (back-calculation, gain 2 / kp,
