@@ -32,7 +32,7 @@ from wavelander.deploy.autopilot_faces import (
 )
 from wavelander.deploy.frames import euler_to_mat
 from wavelander.deploy.mavlink import VELOCITY_ONLY_MASK, open_connection
-from wavelander.deploy.sim_endpoint import build_endpoint
+from wavelander.deploy.sim_session import build_endpoint
 from wavelander.deploy.telemetry_messages import ned_to_geodetic
 from wavelander.errors import ConfigError
 
@@ -290,7 +290,7 @@ def test_sim_mavlink_with_node_lands_on_both_faces(tmp_path, isolated, autopilot
     pytest.importorskip("torch")
     from test_eval_fixtures import SlowingDescent, save_policy
 
-    from wavelander.deploy.sim_endpoint import sim_mavlink
+    from wavelander.deploy.sim_session import sim_mavlink
     from wavelander.runtime.run_context import run_context
 
     policy = tmp_path / "policy" / "exported"

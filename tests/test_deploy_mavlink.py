@@ -22,7 +22,7 @@ from test_eval_fixtures import SlowingDescent, save_policy  # noqa: E402
 from wavelander.config import compose  # noqa: E402
 from wavelander.config.deploy import DeployConfig  # noqa: E402
 from wavelander.deploy.node import build_node  # noqa: E402
-from wavelander.deploy.sim_endpoint import build_endpoint  # noqa: E402
+from wavelander.deploy.sim_session import build_endpoint  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -174,7 +174,7 @@ def test_sim_mavlink_stage_with_node_writes_results_and_logs_to_mlflow(policy_di
     """The stage as the CLI runs it: a real run context, results on disk, metrics in the MLflow store."""
     import mlflow
 
-    from wavelander.deploy.sim_endpoint import sim_mavlink
+    from wavelander.deploy.sim_session import sim_mavlink
     from wavelander.runtime.run_context import run_context
 
     config = compose(["wave.tilt_bound_deg=2", "wave.heave_bound_m=0.02", *isolated])

@@ -144,10 +144,13 @@ class Commander:
 
     def lateral(self, error: np.ndarray, rate: np.ndarray) -> np.ndarray:
         """The paper's SE(2) PID v_xy = Kp e + Ki int(e) + Kd de/dt with the vehicle's gains, norm-limited: the
-        evaluation cascade's lateral loop (no pad-velocity feed-forward: the node does not know it)."""
+        evaluation cascade's lateral loop (no pad-velocity feed-forward: the node does not know it); like the cascade,
+        the integral stands still while the speed limit is active (no wind-up)."""
         g = self.gains
-        self.integral = np.clip(self.integral + error * self.dt, -g.lateral_integral_max, g.lateral_integral_max)
-        return lateral_velocity_reference(error[None], rate[None], self.integral[None], np.zeros((1, 2)), g)[0]
+        v, limited = lateral_velocity_reference(error[None], rate[None], self.integral[None], np.zeros((1, 2)), g)
+        if not limited[0]:
+            self.integral = np.clip(self.integral + error * self.dt, -g.lateral_integral_max, g.lateral_integral_max)
+        return v[0]
 
 
 def gear_offset(config: RootConfig) -> np.ndarray:

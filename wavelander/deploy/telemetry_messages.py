@@ -12,8 +12,8 @@ from typing import Any
 
 import numpy as np
 
-from wavelander.deploy.autopilot_faces import AutopilotFace, mavlink
-from wavelander.deploy.frames import mat_to_quat
+from wavelander.deploy.autopilot_faces import VELOCITY_CONTROL_MASK, AutopilotFace, mavlink
+from wavelander.deploy.frames import mat_to_quat, quat_enu_to_attitude, rotation_enu_flu_to_ned_frd
 
 WGS84_A = 6378137.0
 """WGS-84 semi-major axis, metres."""
@@ -119,3 +119,55 @@ def autopilot_version(mav: Any, face: AutopilotFace) -> Any:
     """AUTOPILOT_VERSION: the imitated autopilot's version and the endpoint's own capabilities."""
     zeros = [0] * 8
     return mav.autopilot_version_encode(CAPABILITIES, face.flight_sw_version, 0, 0, 0, zeros, zeros, zeros, 0, 0, 1)
+
+
+def vehicle_message(endpoint: Any, msg_id: int, now: float) -> Any:
+    """One message of the given id describing the endpoint's vehicle now (None: nothing to say, e.g. no tag seen)."""
+    mav, boot_ms, usec = endpoint.conn.mav, int(now * 1000), int(now * 1e6)
+    p, v, rotation, rates = endpoint.state()
+    landed = endpoint.plant.touchdown is not None
+    if msg_id == mavlink.MAVLINK_MSG_ID_HEARTBEAT:
+        base = mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | (mavlink.MAV_MODE_FLAG_SAFETY_ARMED if endpoint.armed else 0)
+        state = mavlink.MAV_STATE_ACTIVE if endpoint.armed else mavlink.MAV_STATE_STANDBY
+        return mav.heartbeat_encode(
+            mavlink.MAV_TYPE_QUADROTOR, endpoint.face.autopilot, base, endpoint.custom_mode, state
+        )
+    if msg_id == mavlink.MAVLINK_MSG_ID_SYS_STATUS:
+        return sys_status(mav)
+    if msg_id == mavlink.MAVLINK_MSG_ID_EXTENDED_SYS_STATE:
+        state = mavlink.MAV_LANDED_STATE_ON_GROUND if landed else mavlink.MAV_LANDED_STATE_IN_AIR
+        return mav.extended_sys_state_encode(mavlink.MAV_VTOL_STATE_UNDEFINED, state)
+    if msg_id == mavlink.MAVLINK_MSG_ID_BATTERY_STATUS:
+        return battery_status(mav)
+    if msg_id == mavlink.MAVLINK_MSG_ID_LOCAL_POSITION_NED:
+        return mav.local_position_ned_encode(boot_ms, *map(float, p), *map(float, v))
+    r_ned_frd = rotation_enu_flu_to_ned_frd(rotation)
+    yaw = float(np.arctan2(r_ned_frd[1, 0], r_ned_frd[0, 0]))
+    if msg_id == mavlink.MAVLINK_MSG_ID_GLOBAL_POSITION_INT:
+        return global_position_int(mav, boot_ms, endpoint.origin, p, v, yaw)
+    if msg_id == mavlink.MAVLINK_MSG_ID_GPS_RAW_INT:
+        return gps_raw_int(mav, usec, endpoint.origin, p, v)
+    if msg_id == mavlink.MAVLINK_MSG_ID_HOME_POSITION:
+        return home_position(mav, endpoint.origin, usec)
+    if msg_id == mavlink.MAVLINK_MSG_ID_ATTITUDE:
+        roll, pitch, yaw = quat_enu_to_attitude(mat_to_quat(rotation))
+        return mav.attitude_encode(boot_ms, roll, pitch, yaw, *map(float, rates))
+    if msg_id == mavlink.MAVLINK_MSG_ID_ATTITUDE_QUATERNION:
+        return attitude_quaternion(mav, boot_ms, r_ned_frd, rates)
+    if msg_id == mavlink.MAVLINK_MSG_ID_AUTOPILOT_VERSION:
+        return autopilot_version(mav, endpoint.face)
+    if msg_id == mavlink.MAVLINK_MSG_ID_POSITION_TARGET_LOCAL_NED:
+        if not endpoint.offboard():
+            return None
+        target = (
+            endpoint.setpoint
+            if endpoint.clock(now) - endpoint.setpoint_time <= endpoint.cfg.setpoint_timeout_s
+            else 0 * p
+        )
+        return mav.position_target_local_ned_encode(
+            boot_ms, mavlink.MAV_FRAME_LOCAL_NED, VELOCITY_CONTROL_MASK, 0, 0, 0, *map(float, target), 0, 0, 0, 0, 0
+        )
+    if msg_id == mavlink.MAVLINK_MSG_ID_LANDING_TARGET:
+        dropout = endpoint.cfg.tag_dropout_after_s
+        return endpoint.landing_target() if dropout is None or endpoint.clock(now) < dropout else None
+    return None

@@ -3,6 +3,8 @@
 It runs the evaluation stage's grid (both vehicles x 30/40/60 deg x WaveLander and constant descent x paired
 seeds) inside its own run context, then writes reproduction.md: measured success with Wilson intervals next to
 the paper's numbers, each method's margin over constant descent next to the paper's margin, and the paired test.
+With --extended it runs the extended grid, then the same grid again under each of EXTENDED_DISTURBANCES (in
+subfolders disturbance_<name>/), and writes one extended.md with a table per run.
 """
 
 from __future__ import annotations
@@ -16,6 +18,9 @@ PAPER_TABLE: dict[tuple[str, str], dict[str, float]] = {
     ("wavelander", "x2"): {"30deg": 0.76, "40deg": 0.54, "60deg": 0.30},
 }
 """The paper's Table II: success (theta_td <= 0.10 rad) per (method, vehicle) and bound."""
+EXTENDED_DISTURBANCES = ("mass_light", "mass_heavy")
+"""Disturbance presets (conf/disturbance/) that `reproduce --extended` runs the grid under, after the undisturbed
+run: a vehicle 0.6x and 1.45x its nominal mass."""
 
 
 def _cell(cells: list[dict[str, Any]], strategy: str, vehicle: str, wave: str) -> dict[str, Any] | None:
@@ -94,11 +99,11 @@ def reproduction_markdown(rows: list[dict[str, Any]], summary: dict[str, Any], p
     return "\n".join(lines) + "\n"
 
 
-def extended_markdown(summary: dict[str, Any]) -> str:
+def extended_markdown(summary: dict[str, Any], title: str = "# Extended comparison") -> str:
     """Every strategy per (vehicle, wave): success with interval, fraction of the oracle, paired p vs constant."""
     strategies = [s for s in summary["strategies"] if s != "oracle"] + ["oracle"] * ("oracle" in summary["strategies"])
     lines = [
-        f"# Extended comparison ({summary['seeds']} paired seeds per cell)",
+        f"{title} ({summary['seeds']} paired seeds per cell)",
         "",
         "Each entry: success [Wilson 95 % interval], fraction of the oracle's success in the same cell, and the "
         "exact paired McNemar p against constant descent. The oracle knows the pad's future: an upper bound.",

@@ -5,12 +5,39 @@ from __future__ import annotations
 
 import dataclasses
 import json
+from typing import Any
 
+from wavelander.config import compose
 from wavelander.config.root import RootConfig
-from wavelander.evaluation.reproduction import comparison, extended_markdown, reproduction_markdown
+from wavelander.evaluation.grid import cell_configs, run_grid, summarise
+from wavelander.evaluation.reproduction import (
+    EXTENDED_DISTURBANCES,
+    comparison,
+    extended_markdown,
+    reproduction_markdown,
+)
 from wavelander.policies import shipped_policy
 from wavelander.runtime.run_context import RunContext
 from wavelander.stages import evaluate
+
+
+def disturbed_summary(config: RootConfig, ctx: RunContext, name: str) -> dict[str, Any]:
+    """Run the grid under disturbance preset `name` into ctx.run_dir/disturbance_<name>/ and summarise it."""
+    disturbance = compose([f"disturbance={name}"]).eval.disturbance
+    disturbed = dataclasses.replace(config, eval=dataclasses.replace(config.eval, disturbance=disturbance))
+    out = ctx.run_dir / f"disturbance_{name}"
+    out.mkdir(exist_ok=True)
+    vehicles, waves = cell_configs(disturbed, list(getattr(ctx, "overrides", [])))
+    rows, _, _ = run_grid(disturbed, vehicles, waves, out, ctx.console)
+    summary = {
+        "seeds": config.eval.seeds,
+        "vehicles": [v.name for v in vehicles],
+        "waves": [w.name for w in waves],
+        "strategies": list(config.eval.strategies),
+        "cells": summarise(rows, disturbed),
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    return summary
 
 
 def run(config: RootConfig, ctx: RunContext) -> None:
@@ -20,7 +47,10 @@ def run(config: RootConfig, ctx: RunContext) -> None:
     evaluate.run(config, ctx)
     summary = json.loads((ctx.run_dir / "summary.json").read_text())
     if config.eval.name == "extended":
-        (ctx.run_dir / "extended.md").write_text(extended_markdown(summary))
+        sections = [extended_markdown(summary)]
+        for name in EXTENDED_DISTURBANCES:
+            sections.append(extended_markdown(disturbed_summary(config, ctx, name), f"## disturbance={name}"))
+        (ctx.run_dir / "extended.md").write_text("\n".join(sections))
         ctx.console.print((ctx.run_dir / "extended.md").read_text())
         ctx.log_artifact(ctx.run_dir / "extended.md")
         return
