@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from wavelander.config.fields import bounded
 
@@ -63,6 +63,9 @@ class PPOConfig:
     """Iterations between deterministic validation rounds."""
     validation_episodes: int = bounded(256, ge=1)
     """Seeded validation episodes per round."""
+    validation_waves: list[str] = field(default_factory=lambda: ["30deg", "40deg", "60deg"])
+    """Wave presets also flown in every validation round (the paper's bounds), next to the wait-for-calm rule and
+    constant descent on the same seeds, so that a run shows when it passes them; [] flies none."""
     torch_threads: int = bounded(0, ge=0)
     """torch intra-op threads on the CPU (0 = torch's default)."""
     torch_compile_mode: str | None = None

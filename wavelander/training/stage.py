@@ -1,22 +1,28 @@
 """`wavelander train`: rsl-rl PPO with a GRU actor-critic on the batched landing env, validation, export.
 
 Run folder layout: checkpoints/model_<it>.pt (every ppo.save_interval iterations and at the end),
-checkpoints/best.pt (best validation success so far), validation.json (every round), exported/ (the best
-checkpoint, or the last one when no round ran), rsl_rl.json and model.txt (what rsl-rl built).
+checkpoints/best.pt (best validation success so far), validation.json and validation.csv (every round: success
+under the training distribution, which picks best.pt as the paper does, and on each of ppo.validation_waves beside
+constant descent and wait-for-calm on the same seeds), exported/ (the best checkpoint, or the last one when no round
+ran), rsl_rl.json and model.txt (what rsl-rl built).
 """
 
 from __future__ import annotations
 
 import contextlib
+import csv
+import io
 import json
 import os
 import shutil
 import time
+from pathlib import Path
 from typing import Any
 
 import torch
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
+from wavelander.config.compose import compose
 from wavelander.config.root import RootConfig
 from wavelander.errors import ConfigError
 from wavelander.run_context import RunContext
@@ -26,7 +32,7 @@ from wavelander.training.curriculum import TiltCurriculum
 from wavelander.training.env import LandingEnv
 from wavelander.training.export import InferencePolicy, actor_kwargs, architecture, export_checkpoint
 from wavelander.training.runner import WavelanderRunner
-from wavelander.training.validation import constant_descent, run_validation
+from wavelander.training.validation import constant_descent, on_bound, run_validation, wait_calm
 
 
 def runner_config(config: RootConfig) -> dict[str, Any]:
@@ -75,6 +81,8 @@ class Trainer:
         self.best_iteration = -1
         self.last_validation: dict[str, float] | None = None
         self.history: list[dict[str, float]] = []
+        self.bounds = {name: on_bound(config, compose([f"wave={name}"]).wave) for name in config.ppo.validation_waves}
+        self.baselines: dict[str, float] = {}
         self.started = time.monotonic()
         self.env = LandingEnv(
             config, config.ppo.num_envs, ctx.device, seed=config.seed, tilt_scale=self.curriculum.scale
@@ -118,17 +126,18 @@ class Trainer:
     def validate(self, iteration: int) -> dict[str, float]:
         """One deterministic round with the current actor; keeps best.pt when success improves."""
         policy = InferencePolicy(self.runner.alg.get_policy()).to(self.ctx.device)
-        metrics = run_validation(policy, self.config, self.config.ppo.validation_episodes, self.ctx.device)
+        episodes, device = self.config.ppo.validation_episodes, self.ctx.device
+        metrics = run_validation(policy, self.config, episodes, device)
+        for name, bound in self.bounds.items():
+            metrics[f"success_{name}"] = run_validation(policy, bound, episodes, device)["success"]
         self.last_validation = metrics
         if metrics["success"] > self.best_success:
             self.best_success, self.best_iteration = metrics["success"], iteration
             self.runner.save(str(self.checkpoint_dir / BEST))
-        entry = {"iteration": iteration, "wall_time_s": time.monotonic() - self.started, **metrics}
+        entry = {"iteration": iteration, "wall_time_s": time.monotonic() - self.started, **metrics, **self.baselines}
         self.history.append(entry)
-        path = self.ctx.run_dir / "validation.json"
-        tmp = path.with_name(".validation.json.tmp")
-        tmp.write_text(json.dumps(self.history, indent=2))
-        os.replace(tmp, path)
+        _write_atomic(self.ctx.run_dir / "validation.json", json.dumps(self.history, indent=2))
+        _write_atomic(self.ctx.run_dir / "validation.csv", _csv(self.history))
         return metrics
 
     def on_iteration(self, summary: dict[str, Any]) -> None:
@@ -147,11 +156,20 @@ class Trainer:
         )
 
     def baseline(self) -> float:
-        """Constant descent at the action clip in the validation episodes: what timing must beat."""
-        speed = self.config.env.action_clip
-        episodes = self.config.ppo.validation_episodes
-        success = run_validation(constant_descent(speed), self.config, episodes, self.ctx.device)["success"]
-        self.ctx.log_metrics({"Validation/constant_descent_success": success}, step=0)
+        """The deployable baselines on the validation episodes, flown once: what timing must beat.
+
+        Constant descent (eval.constant) under the training distribution and on every bound, wait-for-calm
+        (eval.wait_calm) on every bound; returns constant descent's success under the training distribution.
+        """
+        episodes, device = self.config.ppo.validation_episodes, self.ctx.device
+        constant = constant_descent(self.config.eval.constant.descent_speed)
+        success = run_validation(constant, self.config, episodes, device)["success"]
+        for name, bound in self.bounds.items():
+            self.baselines[f"constant_{name}"] = run_validation(constant, bound, episodes, device)["success"]
+            self.baselines[f"wait_calm_{name}"] = run_validation(wait_calm(bound), bound, episodes, device)["success"]
+        metrics = {"Validation/constant_descent_success": success}
+        metrics.update({f"Validation/{key}": value for key, value in self.baselines.items()})
+        self.ctx.log_metrics(metrics, step=0)
         return success
 
 
@@ -167,6 +185,37 @@ class _Sink:
 
     def flush(self) -> None:
         """Nothing buffered."""
+
+
+def _bounds_at(trainer: Trainer, iteration: int) -> dict[str, dict[str, float]]:
+    """Validation success on each bound of the round at `iteration` (the exported one), beside the baselines."""
+    row = next((r for r in trainer.history if r["iteration"] == iteration), None)
+    if row is None:
+        return {}
+    return {
+        name: {
+            "policy": row[f"success_{name}"],
+            "wait_calm": row[f"wait_calm_{name}"],
+            "constant": row[f"constant_{name}"],
+        }
+        for name in trainer.bounds
+    }
+
+
+def _write_atomic(path: Path, text: str) -> None:
+    """Replace path's content in one step, so that a reader never sees half a file."""
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def _csv(rows: list[dict[str, float]]) -> str:
+    """The validation rounds as CSV, one row per round."""
+    out = io.StringIO()
+    table = csv.DictWriter(out, fieldnames=list(rows[0]), lineterminator="\n")
+    table.writeheader()
+    table.writerows({key: round(value, 4) for key, value in row.items()} for row in rows)
+    return out.getvalue()
 
 
 def _progress(ctx: RunContext) -> Progress:
@@ -212,6 +261,7 @@ def train(config: RootConfig, ctx: RunContext) -> None:
         "wall_time_s": time.monotonic() - trainer.started,
         "exported_from": str(final),
         "exported_iteration": int(load_checkpoint(final)["iter"]),
+        "bounds": _bounds_at(trainer, int(load_checkpoint(final)["iter"])),
     }
     (ctx.run_dir / "training_summary.json").write_text(json.dumps(summary, indent=2))
     ctx.log_metrics({"Summary/best_success": trainer.best_success, "Summary/wall_time_s": summary["wall_time_s"]})
@@ -219,3 +269,7 @@ def train(config: RootConfig, ctx: RunContext) -> None:
         f"best validation success {trainer.best_success:.3f} at iteration {trainer.best_iteration} "
         f"(constant descent {baseline:.3f}); exported to {exported}"
     )
+    for name, row in summary["bounds"].items():
+        ctx.console.print(
+            f"  {name}: policy {row['policy']:.3f}, wait_calm {row['wait_calm']:.3f}, constant {row['constant']:.3f}"
+        )

@@ -1,16 +1,22 @@
 """Deterministic validation: a fixed set of seeded episodes under the full, randomised training tilt.
 
 Every round replays the same episodes (same seed, same pad motion, same noise) with the deterministic policy, so
-that rounds differ only by the policy; one episode per env, scored at its first touchdown or time-out.
+that rounds differ only by the policy; one episode per env, scored at its first touchdown or time-out. The same
+episodes are also flown on the paper's evaluation bounds, where the deployable baselines (constant descent and the
+wait-for-calm rule, the evaluation's own implementations) fly the same seeds once, so that a training run shows when
+it passes them.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
 
 import torch
 
 from wavelander.config.root import RootConfig
+from wavelander.config.wave import WaveConfig
+from wavelander.evaluation.baselines import wait_calm_command
 from wavelander.training.env import SUCCESS_TILT, LandingEnv
 from wavelander.training.export import InferencePolicy
 
@@ -28,6 +34,30 @@ def constant_descent(speed: float) -> Policy:
         return torch.full((obs.shape[0], 1), -speed, device=obs.device), hidden
 
     return policy
+
+
+def wait_calm(config: RootConfig) -> Policy:
+    """The evaluation's wait-for-calm rule (eval.wait_calm) on the actor's noisy observation."""
+
+    def policy(obs: torch.Tensor, hidden: torch.Tensor | None) -> tuple[torch.Tensor, torch.Tensor | None]:
+        command = wait_calm_command(obs.cpu().numpy(), config.eval.wait_calm, config.env.action_clip)
+        return torch.as_tensor(command, dtype=obs.dtype, device=obs.device)[:, None], hidden
+
+    return policy
+
+
+def on_bound(config: RootConfig, wave: WaveConfig) -> RootConfig:
+    """The run's config flown as the evaluation flies a bound: its pad motion, its time limit and its start
+    (at rest, eval.init_height_min to eval.init_height_max above the pad)."""
+    e = config.eval
+    env = replace(
+        config.env,
+        episode_length_s=e.time_limit_s,
+        init_height_min=e.init_height_min,
+        init_height_max=e.init_height_max,
+        init_speed_max=0.0,
+    )
+    return replace(config, wave=wave, env=env)
 
 
 @torch.inference_mode()
