@@ -16,6 +16,7 @@ TINY = [
     "ppo.num_steps_per_env=16",
     "ppo.num_mini_batches=2",
     "ppo.validation_episodes=8",
+    "ppo.validation_waves=[]",
     "ablation.waves=[30deg]",
 ]
 

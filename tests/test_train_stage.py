@@ -23,6 +23,7 @@ TINY = [
     "ppo.num_mini_batches=2",
     "ppo.num_learning_epochs=1",
     "ppo.validation_episodes=16",
+    "ppo.validation_waves=[]",
     "ppo.validation_interval=1",
     "ppo.save_interval=1",
     "env.episode_length_s=0.1",
