@@ -51,6 +51,7 @@ def _row(seed: int, success: bool, landed: bool = True, theta: float = 0.05) -> 
         "time_to_touchdown": 5.0,
         "max_pad_tilt": 0.4,
         "retreats": 1,
+        "command_change": 0.01,
         "contact": "gear" if landed else "none",
     }
 

@@ -100,6 +100,12 @@ def test_a_strategy_that_never_lands_times_out_and_counts_retreats(monkeypatch: 
         assert not row["landed"] and not row["success"] and row["contact"] == "none"
         assert np.isnan(row["theta_td"]) and np.isnan(row["time_to_touchdown"])
         assert row["retreats"] >= 2
+        assert row["command_change"] > 0.01, "switching between climb and descent is not smooth"
+
+
+def test_constant_descent_never_changes_its_command_after_engaging() -> None:
+    rows, _ = _run([], seeds=2)
+    assert [row["command_change"] for row in rows] == [0.0, 0.0]
 
 
 def test_traces_record_each_control_step_up_to_touchdown() -> None:

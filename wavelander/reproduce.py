@@ -107,8 +107,9 @@ def extended_markdown(summary: dict[str, Any]) -> str:
     lines = [
         f"# Extended comparison ({summary['seeds']} paired seeds per cell)",
         "",
-        "Each entry: success [Wilson 95 % interval], fraction of the oracle's success in the same cell, and the "
-        "exact paired McNemar p against constant descent. The oracle knows the pad's future: an upper bound.",
+        "Each entry: success [Wilson 95 % interval], fraction of the oracle's success in the same cell, the "
+        "exact paired McNemar p against constant descent, and smoothness: the mean |change of v_ref| per control "
+        "step in m/s. The oracle knows the pad's future: an upper bound.",
         "",
         "| vehicle | wave | " + " | ".join(strategies) + " |",
         "|---|---|" + "---|" * len(strategies),
@@ -127,6 +128,8 @@ def extended_markdown(summary: dict[str, Any]) -> str:
                     text += f" {cell['of_oracle']:.2f}x"
                 if "mcnemar_vs_constant" in cell:
                     text += f" p={cell['mcnemar_vs_constant']['p_value']:.2g}"
+                if cell.get("mean_command_change") is not None:
+                    text += f" dv={cell['mean_command_change']:.3f}"
                 entries.append(text)
             lines.append(f"| {vehicle.upper()} | {wave} | " + " | ".join(entries) + " |")
     return "\n".join(lines) + "\n"

@@ -75,6 +75,7 @@ def summarise_cell(rows: list[Mapping[str, Any]]) -> dict[str, Any]:
         "mean_time_to_touchdown": mean("time_to_touchdown"),
         "mean_max_pad_tilt": float(np.mean([r["max_pad_tilt"] for r in rows])) if rows else None,
         "mean_retreats": float(np.mean([r["retreats"] for r in rows])) if rows else None,
+        "mean_command_change": float(np.mean([float(r["command_change"]) for r in rows])) if rows else None,
         "hull_contacts": sum(r["contact"] == "hull" for r in rows),
     }
 

@@ -57,6 +57,7 @@ EPISODE_FIELDS = (
     "max_pad_tilt",
     "max_body_tilt",
     "retreats",
+    "command_change",
 )
 """Columns of episodes.csv, in order."""
 
@@ -159,8 +160,8 @@ class EpisodeBatch:
 
     PER_EPISODE = (
         "ids", "pose", "rate", "pad_velocity", "strategy_of", "noise", "engaged", "aligned_ticks", "align_time",
-        "previous_tilt", "v_ref_z", "going_up", "retreats", "max_tilt", "max_body_tilt", "done", "gust_start",
-        "gust_direction",
+        "previous_tilt", "v_ref_z", "going_up", "retreats", "change_sum", "acting_ticks", "max_tilt", "max_body_tilt",
+        "done", "gust_start", "gust_direction",
     )  # fmt: skip
     """Per-episode arrays (first axis = episode), shrunk together when finished episodes are dropped."""
 
@@ -208,6 +209,8 @@ class EpisodeBatch:
         self.v_ref_z = np.zeros(n)
         self.going_up = np.zeros(n, dtype=bool)
         self.retreats = np.zeros(n, dtype=int)
+        self.change_sum = np.zeros(n)
+        self.acting_ticks = np.zeros(n, dtype=int)
         self.max_tilt = np.zeros(n)
         self.max_body_tilt = np.zeros(n)
         self.done = np.zeros(n, dtype=bool)
@@ -318,6 +321,7 @@ def simulate(
                         "max_pad_tilt": float(batch.max_tilt[i]),
                         "max_body_tilt": float(batch.max_body_tilt[i]),
                         "retreats": int(batch.retreats[i]),
+                        "command_change": float(batch.change_sum[i] / max(batch.acting_ticks[i] - 1, 1)),
                     }
                 )
                 trace = traces.get(int(batch.ids[i]))
@@ -390,4 +394,7 @@ def _control_tick(
     up = v_ref > e.retreat_speed_mps
     batch.retreats += up & ~batch.going_up & acting & (h < e.retreat_height_m)
     batch.going_up = up
+    following = acting & (batch.acting_ticks > 0)
+    batch.change_sum += np.where(following, np.abs(v_ref - batch.v_ref_z), 0.0)
+    batch.acting_ticks += acting
     batch.v_ref_z = v_ref
