@@ -28,6 +28,12 @@ def _episodes(result: dict[str, Any]) -> dict[tuple[str, str, int, int], tuple[b
     return rows
 
 
+def _per_training_seed(eps: dict[tuple[str, str, int, int], tuple[bool, float]], keys: list) -> list[float]:
+    """Success rate of each training seed's policy over the keys (one vehicle x wave): the spread between seeds."""
+    seeds = sorted({k[2] for k in keys})
+    return [sum(eps[k][0] for k in keys if k[2] == s) / sum(k[2] == s for k in keys) for s in seeds]
+
+
 def cell_rows(plan: dict[str, Any], sweep_dir: Path) -> list[dict[str, Any]]:
     """One row per cell: status and, per vehicle x wave, success with interval, mean theta_td and McNemar p."""
     results = [read_result(sweep_dir / "cells" / c["slug"]) for c in plan["cells"]]
@@ -57,6 +63,9 @@ def cell_rows(plan: dict[str, Any], sweep_dir: Path) -> list[dict[str, Any]]:
                 row[f"{prefix} ci_high"] = high
                 row[f"{prefix} mean_theta_td"] = sum(landed) / len(landed) if landed else float("nan")
                 row[f"{prefix} mcnemar_p"] = mcnemar_exact(only_this, only_reference) if paired else float("nan")
+                per_seed = _per_training_seed(eps, keys)
+                row[f"{prefix} seed_min"] = min(per_seed)
+                row[f"{prefix} seed_max"] = max(per_seed)
         rows.append(row)
     return rows
 
@@ -104,7 +113,8 @@ def write_report(ctx: RunContext, plan: dict[str, Any]) -> list[dict[str, Any]]:
         f"# Ablation over {', '.join(plan['swept_keys'])}",
         "",
         f"Fixed: {' '.join(plan['fixed']) or '(none)'}; {plan['seeds']} paired seeds x {plan['train_seeds']} "
-        "training seed(s) per cell; success = touchdown with theta_td <= 0.10 rad; p = exact McNemar vs cell 0.",
+        "training seed(s) per cell; success = touchdown with theta_td <= 0.10 rad over all of a cell's episodes "
+        "[Wilson 95 % interval], the lowest and highest training seed's success, p = exact McNemar vs cell 0.",
         "",
         "| cell | overrides | status | " + " | ".join(cells) + " |",
         "|---|---|---|" + "---|" * len(cells),
@@ -118,7 +128,8 @@ def write_report(ctx: RunContext, plan: dict[str, Any]) -> list[dict[str, Any]]:
             if f"{cell} success" in row:
                 entries.append(
                     f"{100 * row[f'{cell} success']:.0f}% [{100 * row[f'{cell} ci_low']:.0f}, "
-                    f"{100 * row[f'{cell} ci_high']:.0f}] p={row[f'{cell} mcnemar_p']:.2g}"
+                    f"{100 * row[f'{cell} ci_high']:.0f}] seeds {100 * row[f'{cell} seed_min']:.0f}-"
+                    f"{100 * row[f'{cell} seed_max']:.0f} p={row[f'{cell} mcnemar_p']:.2g}"
                 )
             else:
                 entries.append("-")
