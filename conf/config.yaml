@@ -1,5 +1,6 @@
 # Top-level defaults. Every group has a typed schema (wavelander/config/); these YAML files only set values.
 # `wavelander train` composes wave=train unless a wave is given; every other stage starts from wave=30deg.
+# experiment=NAME (conf/experiment/) applies a recipe that spans several groups, e.g. experiment=recommended.
 defaults:
   - wavelander_schema
   - wave: 30deg
@@ -9,6 +10,7 @@ defaults:
   - ppo: paper
   - eval: default
   - disturbance: none
+  - experiment: null
   - _self_
 
 seed: 0

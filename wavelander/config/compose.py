@@ -19,8 +19,8 @@ from wavelander.config.fields import validate
 from wavelander.config.root import RootConfig
 from wavelander.errors import ConfigError
 
-GROUPS = ("wave", "vehicle", "reward", "curriculum", "ppo", "eval", "disturbance")
-"""Config groups with presets under conf/<group>/."""
+GROUPS = ("wave", "vehicle", "reward", "curriculum", "ppo", "eval", "disturbance", "experiment")
+"""Config groups with presets under conf/<group>/ (experiment: recipes that set keys of several groups)."""
 
 
 def config_dir() -> Path:
