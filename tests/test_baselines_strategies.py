@@ -4,24 +4,18 @@ and each strategy closed around a 1-D first-order vertical response above the pa
 from __future__ import annotations
 
 import copy
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 
 from wavelander.config import compose
 from wavelander.config.baselines import OracleConfig, PredictiveConfig, WaitCalmConfig
-from wavelander.evaluation.baselines import (
-    Oracle,
-    PadFuture,
-    Predictive,
-    WaitCalm,
-    add_oracle_fraction,
-    first_calm_window,
-    plan_touchdown,
-    predict_tilt,
-    wait_calm_command,
-)
-from wavelander.wave import episode_rngs, rollout, sample_episode_params
+from wavelander.evaluation.strategies.oracle import Oracle, PadFuture, add_oracle_fraction, plan_touchdown
+from wavelander.evaluation.strategies.predictive import Predictive, first_calm_window, predict_tilt
+from wavelander.evaluation.strategies.wait_calm import WaitCalm, wait_calm_command
+from wavelander.motion.multisine import episode_rngs, rollout, sample_episode_params
 
 LIMIT = 0.45
 TAU = 0.2
@@ -208,3 +202,9 @@ def test_oracle_never_aims_past_the_time_limit(config) -> None:
     oracle.engage(np.array([0]))
     oracle.command(np.array([0]), np.array([[1.0, 0.0, 0.3, 0.0]]))
     assert 0.0 < oracle.plan[0, 0] <= 5.0
+
+
+def test_importing_the_strategies_package_alone_registers_all_five() -> None:
+    code = "import wavelander.evaluation.strategies as s; print(' '.join(sorted(s.STRATEGIES)))"
+    names = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
+    assert names == ["constant", "oracle", "predictive", "wait_calm", "wavelander"]

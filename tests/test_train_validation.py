@@ -10,7 +10,7 @@ import pytest
 
 from wavelander.config import compose
 from wavelander.errors import ConfigError
-from wavelander.stages import run_stage, stage_overrides
+from wavelander.runtime.registry import run_stage, stage_overrides
 from wavelander.training.validation import constant_descent, on_bound, run_validation, wait_calm
 
 SMALL = [
