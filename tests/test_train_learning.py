@@ -1,8 +1,11 @@
-"""A short CPU training run learns touchdown timing: best validation success above constant descent's.
+"""Short CPU training runs learn touchdown timing (slow tests: minutes each on a 2-core CPU).
 
-Measured with the CPU preset (2-core CPU): the 250-iteration run that produced the shipped policy validated at
-0.64 by iteration 139 and 0.70 at its best, against constant descent's 0.46 on the same 256 seeded episodes. A
-run that learns only to retreat from tilted pads ends below constant descent and fails this test.
+- The paper's setup (reward=paper, ppo=cpu): best validation success above constant descent's. Measured: the
+  250-iteration run that produced wavelander/policies/paper/ validated at 0.70 at its best against constant
+  descent's 0.46 on the same 256 seeded episodes. A run that learns only to retreat from tilted pads ends below
+  constant descent and fails.
+- The recommended recipe (experiment=recommended): on the paper's bounds (30/40/60deg) flown in the training env,
+  its exported policy's mean success beats the wait-for-calm rule's on the same seeds (docs/experiments/).
 """
 
 from __future__ import annotations
@@ -17,7 +20,17 @@ from wavelander.runtime.registry import run_stage, stage_overrides
 
 @pytest.mark.slow
 def test_short_cpu_run_beats_constant_descent(isolated: list[str]) -> None:
-    overrides = stage_overrides("train", [*isolated, "ppo=cpu", "ppo.max_iterations=150"])
+    overrides = stage_overrides("train", [*isolated, "ppo=cpu", "ppo.max_iterations=150", "ppo.validation_waves=[]"])
     run_dir = run_stage("train", compose(overrides), overrides)
     summary = json.loads((run_dir / "training_summary.json").read_text())
     assert summary["best_success"] >= summary["constant_descent_success"] + 0.08, summary
+
+
+@pytest.mark.slow
+def test_recommended_recipe_beats_wait_for_calm_on_the_papers_bounds(isolated: list[str]) -> None:
+    overrides = stage_overrides("train", [*isolated, "ppo=cpu", "experiment=recommended"])
+    run_dir = run_stage("train", compose(overrides), overrides)
+    bounds = json.loads((run_dir / "training_summary.json").read_text())["bounds"]
+    policy = sum(b["policy"] for b in bounds.values()) / len(bounds)
+    wait_calm = sum(b["wait_calm"] for b in bounds.values()) / len(bounds)
+    assert policy > wait_calm, bounds
