@@ -6,15 +6,20 @@ import json
 
 import numpy as np
 import onnxruntime
+import pytest
 import torch
 
 from wavelander.landing.observation import OBSERVATION_NAMES
 from wavelander.landing.policy import load_policy
 from wavelander.policies import shipped_policy
 
+SHIPPED = ["default", "paper"]
+"""The recommended recipe's policy (the default) and the paper's setup's."""
 
-def test_shipped_files_load_and_match_their_metadata() -> None:
-    path = shipped_policy()
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_shipped_files_load_and_match_their_metadata(name: str) -> None:
+    path = shipped_policy(name)
     meta = json.loads((path.parent / "policy.json").read_text())
     assert meta["observation"] == list(OBSERVATION_NAMES)
     assert meta["action_clip"] == 0.45 and meta["control_dt"] == 0.02
@@ -30,8 +35,11 @@ def test_shipped_files_load_and_match_their_metadata() -> None:
     np.testing.assert_allclose(onnx_action, scripted.numpy(), atol=1e-5)
 
 
-def test_shipped_policy_records_its_training() -> None:
-    folder = shipped_policy().parent
+@pytest.mark.parametrize("name", SHIPPED)
+def test_shipped_policy_records_its_training_without_paths_of_the_training_machine(name: str) -> None:
+    folder = shipped_policy(name).parent
     record = (folder / "TRAINING.md").read_text()
     assert "wavelander train" in record and "git commit" in record
     assert len((folder / "validation.csv").read_text().splitlines()) > 2
+    for value in json.loads((folder / "policy.json").read_text()).values():
+        assert not (isinstance(value, str) and value.startswith("/")), value

@@ -1,6 +1,7 @@
 """Policies shipped with the package: trained by this project's own `wavelander train`, exported, and recorded.
 
-`default/` holds policy.pt, policy.onnx and policy.json, with TRAINING.md (the exact command, config, git commit,
+`default/` (the recommended recipe, experiment=recommended) and `paper/` (the paper's setup, reward=paper on the CPU
+preset) each hold policy.pt, policy.onnx and policy.json, with TRAINING.md (the exact command, config, git commit,
 wall time) and validation.csv (the validation curve) beside them.
 """
 

@@ -1,8 +1,8 @@
-seed: 0
+seed: 2
 device: auto
 control_dt: 0.02
-output_dir: outputs/shipped
-run_name: shipped-cpu
+output_dir: outputs
+run_name: null
 resume: null
 wave:
   name: train
@@ -95,12 +95,12 @@ reward:
   sigma_h: 1.1
   theta_safe: 0.08
   sigma_theta: 0.012
-  sigma_td_theta: 0.1
+  sigma_td_theta: 0.06
   sigma_td_hdot: 0.45
   w_prog: 10.0
   w_td: 1000.0
   w_a: 0.1
-  w_time: 0.01
+  w_time: 0.5
 curriculum:
   name: linear
   start_scale: 0.25
@@ -109,7 +109,7 @@ ppo:
   name: cpu
   num_envs: 1024
   num_steps_per_env: 32
-  max_iterations: 250
+  max_iterations: 150
   actor_hidden_dims:
   - 128
   - 64
@@ -126,7 +126,7 @@ ppo:
   desired_kl: 0.01
   num_learning_epochs: 5
   num_mini_batches: 4
-  gamma: 0.995
+  gamma: 0.999
   lam: 0.97
   clip_param: 0.2
   entropy_coef: 0.008
@@ -136,10 +136,14 @@ ppo:
   save_interval: 25
   validation_interval: 20
   validation_episodes: 256
+  validation_waves:
+  - 30deg
+  - 40deg
+  - 60deg
   torch_threads: 1
   torch_compile_mode: null
 env:
-  episode_length_s: 20.0
+  episode_length_s: 30.0
   init_height_min: 0.3
   init_height_max: 2.0
   init_speed_max: 0.1
@@ -177,7 +181,7 @@ eval:
   obs_noise: false
   batch_size: 0
   compact_fraction: 0.5
-  threads: 0
+  threads: 1
   traces: 0
   constant:
     descent_speed: 0.3
@@ -225,12 +229,13 @@ tracking:
   experiment: wavelander
   enabled: true
 ablation:
-  seeds: 20
-  train_seeds: 1
+  seeds: 50
+  train_seeds: 3
   vehicles:
   - cf2
+  - x2
   waves: null
-  launcher: basic
+  launcher: joblib
   n_jobs: 2
   max_cells: 16
   cell: null

@@ -1,0 +1,33 @@
+"""The recommended recipe is a named preset over the paper's setup, which stays as the paper states it."""
+
+from __future__ import annotations
+
+import pytest
+
+from wavelander.config import compose
+from wavelander.errors import ConfigError
+from wavelander.runtime.registry import stage_overrides
+
+
+def test_the_papers_setup_is_unchanged_by_the_recipe() -> None:
+    paper = compose(["reward=paper", "ppo=paper"])
+    assert (paper.ppo.gamma, paper.reward.sigma_td_theta, paper.reward.w_time) == (0.995, 0.10, 0.01)
+    assert (paper.reward.w_prog, paper.reward.sigma_h, paper.reward.w_td) == (10.0, 1.1, 1000.0)
+
+
+def test_experiment_recommended_sets_the_swept_choices_on_top_of_the_cpu_preset() -> None:
+    config = compose(stage_overrides("train", ["experiment=recommended", "device=cpu"]))
+    assert config.ppo.name == "cpu" and config.ppo.gamma == 0.999 and config.ppo.max_iterations == 150
+    assert config.env.episode_length_s == 30.0
+    assert (config.reward.name, config.reward.sigma_td_theta, config.reward.w_time) == ("recommended", 0.06, 0.5)
+
+
+def test_keys_given_after_the_recipe_still_win() -> None:
+    config = compose(["experiment=recommended", "ppo.gamma=0.99", "reward=paper"])
+    assert config.ppo.gamma == 0.99 and config.reward.name == "paper"
+
+
+def test_an_unknown_recipe_names_the_ones_there_are() -> None:
+    with pytest.raises(ConfigError, match="unknown experiment option 'nope'") as error:
+        compose(["experiment=nope"])
+    assert "recommended" in error.value.one_line()
