@@ -14,7 +14,7 @@ from wavelander.runtime.run_context import RunContext
 from wavelander.training import writer
 from wavelander.training.checkpoint import BEST, CHECKPOINT_DIR, load_checkpoint, resolve_checkpoint
 from wavelander.training.export import export_checkpoint
-from wavelander.training.trainer import Trainer, progress_bar
+from wavelander.training.trainer import Trainer, bounds_at, progress_bar
 
 
 def run(config: RootConfig, ctx: RunContext) -> None:
@@ -48,6 +48,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
         "wall_time_s": wall,
         "exported_from": str(final),
         "exported_iteration": int(load_checkpoint(final)["iter"]),
+        "bounds": bounds_at(trainer, int(load_checkpoint(final)["iter"])),
     }
     (ctx.run_dir / "training_summary.json").write_text(json.dumps(summary, indent=2))
     ctx.log_metrics({"Summary/best_success": trainer.best_success, "Summary/wall_time_s": wall})
@@ -55,3 +56,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
         f"best validation success {trainer.best_success:.3f} at iteration {trainer.best_iteration} "
         f"(constant descent {baseline:.3f}); exported to {exported}"
     )
+    for name, row in summary["bounds"].items():
+        ctx.console.print(
+            f"  {name}: policy {row['policy']:.3f}, wait_calm {row['wait_calm']:.3f}, constant {row['constant']:.3f}"
+        )
