@@ -40,6 +40,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
     exported = export_checkpoint(config, final, ctx.run_dir / "exported")
     ctx.log_artifact(exported, "exported")
     wall = time.monotonic() - trainer.started
+    bounds = bounds_at(trainer, int(load_checkpoint(final)["iter"]))
     summary = {
         "best_success": trainer.best_success,
         "best_iteration": trainer.best_iteration,
@@ -48,7 +49,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
         "wall_time_s": wall,
         "exported_from": str(final),
         "exported_iteration": int(load_checkpoint(final)["iter"]),
-        "bounds": bounds_at(trainer, int(load_checkpoint(final)["iter"])),
+        "bounds": bounds,
     }
     (ctx.run_dir / "training_summary.json").write_text(json.dumps(summary, indent=2))
     ctx.log_metrics({"Summary/best_success": trainer.best_success, "Summary/wall_time_s": wall})
@@ -56,7 +57,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
         f"best validation success {trainer.best_success:.3f} at iteration {trainer.best_iteration} "
         f"(constant descent {baseline:.3f}); exported to {exported}"
     )
-    for name, row in summary["bounds"].items():
+    for name, row in bounds.items():
         ctx.console.print(
             f"  {name}: policy {row['policy']:.3f}, wait_calm {row['wait_calm']:.3f}, constant {row['constant']:.3f}"
         )
