@@ -65,5 +65,7 @@ class PPOConfig:
     """Seeded validation episodes per round."""
     torch_threads: int = bounded(0, ge=0)
     """torch intra-op threads on the CPU (0 = torch's default)."""
+    mixed_precision: bool = False
+    """bfloat16 autocast of the PPO update's forward passes (rsl-rl's use_mixed_precision); collection stays float32."""
     torch_compile_mode: str | None = None
     """torch.compile mode of actor and critic handed to rsl-rl ('default' or None for eager)."""

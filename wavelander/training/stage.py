@@ -55,6 +55,7 @@ def runner_config(config: RootConfig) -> dict[str, Any]:
             "use_clipped_value_loss": ppo.use_clipped_value_loss,
             "schedule": ppo.schedule,
             "desired_kl": ppo.desired_kl,
+            "use_mixed_precision": ppo.mixed_precision,
         },
         "actor": {"class_name": "RNNModel", **actor_kwargs(arch)},
         "critic": {"class_name": "RNNModel", **critic},
