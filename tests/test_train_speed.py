@@ -1,4 +1,4 @@
-"""ppo=cpu_fast's speed settings (#15) reach rsl-rl's PPO and keep seeded training reproducible."""
+"""ppo=cpu_fast's settings (#15) reach rsl-rl's PPO and keep seeded training reproducible."""
 
 from __future__ import annotations
 
@@ -35,8 +35,7 @@ def same(a: dict[str, torch.Tensor], b: dict[str, torch.Tensor]) -> bool:
     return all(torch.equal(a[key], b[key]) for key in a)
 
 
-def test_fast_cpu_preset_updates_in_bfloat16_and_replays_a_seed_exactly() -> None:
-    assert compose(stage_overrides("train", TINY)).ppo.mixed_precision
+def test_fast_cpu_preset_reaches_rsl_rl_and_replays_a_seed_exactly() -> None:
     first, second = trained_actor(), trained_actor()
     assert same(first, second)
-    assert not same(first, trained_actor("ppo.mixed_precision=false"))
+    assert not same(first, trained_actor("ppo.num_learning_epochs=2"))

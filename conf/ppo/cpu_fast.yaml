@@ -1,9 +1,7 @@
 # ppo/cpu at a fifth of its update cost (#15): one epoch over 16 mini-batches of 64 envs (16 gradient steps of
-# 2048 samples, against ppo/cpu's 20 steps of 8192 samples, each sample seen 5 times) and a bfloat16 update
-# (rsl-rl's use_mixed_precision; collection stays float32). The networks, rollout and every other setting are
-# ppo/cpu's. Measured by benchmarks/bench_train.py on a shared, heavily loaded 2-core CPU: 2.96x ppo/cpu's
-# iteration samples/s side by side. Its learning at equal sample count is under validation (docs/performance/
-# training.md): use ppo/cpu where results must match earlier runs.
+# 2048 samples each seen once, against ppo/cpu's 20 steps of 8192 samples each seen 5 times). Networks, rollout
+# and every other setting are ppo/cpu's. Not a replacement for ppo/cpu: in a 70-iteration run the adaptive
+# learning rate sat at its 1e-2 cap and validation success stayed at 0.465 (docs/performance/training.md).
 name: cpu_fast
 num_envs: 1024
 num_steps_per_env: 32
@@ -31,4 +29,3 @@ save_interval: 25
 validation_interval: 20
 validation_episodes: 256
 torch_threads: 1
-mixed_precision: true

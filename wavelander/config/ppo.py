@@ -66,6 +66,6 @@ class PPOConfig:
     torch_threads: int = bounded(0, ge=0)
     """torch intra-op threads on the CPU (0 = torch's default)."""
     mixed_precision: bool = False
-    """bfloat16 autocast of the PPO update's forward passes (rsl-rl's use_mixed_precision); collection stays float32."""
+    """bfloat16 autocast of the PPO update (rsl-rl's use_mixed_precision); on a CPU its GRU is slower than float32."""
     torch_compile_mode: str | None = None
     """torch.compile mode of actor and critic handed to rsl-rl ('default' or None for eager)."""
