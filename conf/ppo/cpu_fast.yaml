@@ -1,6 +1,6 @@
 # ppo/cpu at a fifth of its update cost (#15): one epoch over 16 mini-batches of 64 envs (16 gradient steps of
 # 2048 samples each seen once, against ppo/cpu's 20 steps of 8192 samples each seen 5 times). Networks, rollout
-# and every other setting are ppo/cpu's. Not a replacement for ppo/cpu: in a 70-iteration run the adaptive
+# and every other setting are ppo/cpu's. bench_train.py: 3.21x ppo/cpu's iteration samples/s side by side. Not a replacement for ppo/cpu: in a 70-iteration run the adaptive
 # learning rate sat at its 1e-2 cap and validation success stayed at 0.465 (docs/performance/training.md).
 name: cpu_fast
 num_envs: 1024
