@@ -5,13 +5,14 @@ from __future__ import annotations
 import contextlib
 import io
 
+import pytest
 import torch
 from rsl_rl.runners import OnPolicyRunner
 
 from wavelander.config import compose
-from wavelander.stages import stage_overrides
+from wavelander.runtime.registry import stage_overrides
 from wavelander.training.env import LandingEnv
-from wavelander.training.stage import runner_config
+from wavelander.training.trainer import runner_config
 
 TINY = ["ppo=cpu_fast", "device=cpu", "ppo.num_envs=32", "ppo.num_steps_per_env=8"]
 """The fast CPU preset at a size that trains two iterations in seconds."""
@@ -35,6 +36,7 @@ def same(a: dict[str, torch.Tensor], b: dict[str, torch.Tensor]) -> bool:
     return all(torch.equal(a[key], b[key]) for key in a)
 
 
+@pytest.mark.slow
 def test_fast_cpu_preset_reaches_rsl_rl_and_replays_a_seed_exactly() -> None:
     first, second = trained_actor(), trained_actor()
     assert same(first, second)
