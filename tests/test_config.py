@@ -12,6 +12,9 @@ from wavelander.errors import ConfigError
 @pytest.mark.parametrize(("group", "option"), [(g, o) for g in GROUPS for o in available_options(g)])
 def test_every_preset_composes_and_validates(group: str, option: str) -> None:
     config = compose([f"{group}={option}"])
+    if group == "experiment":  # a recipe sets keys of other groups (tests/test_recipe.py says which)
+        assert config != compose()
+        return
     node = config.eval.disturbance if group == "disturbance" else getattr(config, group)
     assert node.name == option
 
