@@ -59,8 +59,21 @@ def _guarded(action: Callable[[], None]) -> None:
         action()
     except WavelanderError as error:
         raise _fail(error.one_line(), error.exit_code) from None
-    except KeyboardInterrupt:
-        raise _fail("interrupted; everything finished so far is kept in the run folder under outputs/", 130) from None
+    except KeyboardInterrupt as error:
+        raise _fail(_interrupted(error), 143 if type(error).__name__ == "Terminated" else 130) from None
+
+
+def _interrupted(error: KeyboardInterrupt) -> str:
+    """The interrupt message: which run folder keeps what finished, and how to go on from it."""
+    run_dir, stage = getattr(error, "run_dir", None), getattr(error, "stage", None)
+    if run_dir is None:
+        return "interrupted before a run folder was created; nothing was written"
+    how = {
+        "train": f"resume with: wavelander train resume={run_dir}",
+        "evaluate": f"resume with: wavelander eval resume={run_dir} (episodes already in episodes.csv are kept)",
+        "ablate": "re-run the same command: finished cells are skipped, interrupted training resumes",
+    }.get(stage, "re-run the command")
+    return f"interrupted; everything finished so far is kept in {run_dir}; {how}"
 
 
 def _compose(stage: str, overrides: list[str]):

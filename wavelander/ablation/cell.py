@@ -8,11 +8,11 @@ never aborts the sweep and a re-run knows what to redo.
 from __future__ import annotations
 
 import json
-import os
 import traceback
 from pathlib import Path
 from typing import Any
 
+from wavelander import atomic
 from wavelander.config.compose import compose
 from wavelander.runtime.registry import run_stage, stage_overrides
 
@@ -84,11 +84,9 @@ def run_cell(sweep_dir: Path, index: int, parent_run_id: str | None, threads: in
     except BaseException as error:
         result["status"] = "FAILED"
         result["error"] = f"{type(error).__name__}: {error}"
-        (cell_dir / "error.txt").write_text(traceback.format_exc())
+        atomic.write_text(cell_dir / "error.txt", traceback.format_exc())
         if isinstance(error, KeyboardInterrupt):
             raise
     finally:
-        temporary = cell_dir / f"{RESULT}.tmp-{os.getpid()}"
-        temporary.write_text(json.dumps(result, indent=2))
-        os.replace(temporary, cell_dir / RESULT)
+        atomic.write_json(cell_dir / RESULT, result)
     return result

@@ -6,6 +6,9 @@ result.json says FINISHED for the same overrides are skipped, failed or interrup
 
 from __future__ import annotations
 
+import contextlib
+import os
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -15,6 +18,8 @@ from wavelander.config.root import RootConfig
 from wavelander.errors import ConfigError
 from wavelander.runtime.run_context import RunContext, run_label
 
+STOP_GRACE_S = 60.0
+"""Seconds the launched cells get to record an interrupt before they are terminated, then killed."""
 PAPER_BOUNDS = ["30deg", "40deg", "60deg"]
 """Evaluation waves of a cell when neither ablation.waves nor a wave is given."""
 
@@ -98,4 +103,22 @@ def launch(config: RootConfig, ctx: RunContext, indices: list[int]) -> None:
     if settings.launcher == "joblib":
         command.append(f"hydra.launcher.n_jobs={settings.n_jobs}")
     ctx.console.print(f"launching {len(indices)} cell(s) with the {settings.launcher} launcher")
-    subprocess.run(command, check=False)
+    run_children(command)
+
+
+def run_children(command: list[str]) -> int:
+    """Run the launcher in its own process group; an interrupt or SIGTERM of this process is passed on to the
+    whole group as SIGINT (then SIGTERM after STOP_GRACE_S), so that every cell ends its runs KILLED, not stuck."""
+    child = subprocess.Popen(command, start_new_session=True)
+    try:
+        return child.wait()
+    except BaseException:
+        for sent in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(child.pid, sent)
+            try:
+                child.wait(timeout=STOP_GRACE_S)
+                break
+            except subprocess.TimeoutExpired:
+                continue
+        raise

@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import csv
-import json
 from pathlib import Path
 from typing import Any
 
 from rich.table import Table
 
+from wavelander import atomic
 from wavelander.ablation.cell import read_result
 from wavelander.evaluation.metrics import mcnemar_exact, wilson_interval
 from wavelander.runtime.run_context import RunContext
@@ -94,7 +94,7 @@ def write_report(ctx: RunContext, plan: dict[str, Any]) -> list[dict[str, Any]]:
     """Write ablation.csv, ablation.md and ablation.png to the sweep folder, log them, print a Rich table."""
     rows = cell_rows(plan, ctx.run_dir)
     columns = list(dict.fromkeys(k for row in rows for k in row))
-    with open(ctx.run_dir / "ablation.csv", "w", newline="") as handle:
+    with atomic.atomic_open(ctx.run_dir / "ablation.csv", newline="") as handle:
         writer = csv.DictWriter(handle, fieldnames=columns)
         writer.writeheader()
         writer.writerows(rows)
@@ -124,9 +124,9 @@ def write_report(ctx: RunContext, plan: dict[str, Any]) -> list[dict[str, Any]]:
                 entries.append("-")
         lines.append(f"| {row['cell']} | {row['overrides']} | {row['status']} | " + " | ".join(entries) + " |")
         table.add_row(str(row["cell"]), row["overrides"], row["status"], *entries)
-    (ctx.run_dir / "ablation.md").write_text("\n".join(lines) + "\n")
+    atomic.write_text(ctx.run_dir / "ablation.md", "\n".join(lines) + "\n")
     _plot(rows, plan, ctx.run_dir / "ablation.png")
-    (ctx.run_dir / "ablation.json").write_text(json.dumps(rows, indent=2))
+    atomic.write_json(ctx.run_dir / "ablation.json", rows)
     ctx.console.print(table)
     failed = [r for r in rows if r["status"] != "FINISHED"]
     if failed:

@@ -15,7 +15,6 @@ the node holds. If the pilot switches the autopilot out of GUIDED/OFFBOARD, the 
 
 from __future__ import annotations
 
-import json
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -23,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from wavelander import atomic
 from wavelander.config import RootConfig
 from wavelander.config.deploy import DeployConfig
 from wavelander.deploy.commander import Commander, Decision, build_commander, guard_setpoint
@@ -216,7 +216,7 @@ def write_flight(result: FlightResult, ctx: Any) -> dict:
         "stale_descents": sum(1 for _, mode, v in result.setpoints if mode == "failsafe" and v[2] > 0),
     }
     path = ctx.run_dir / "flight.json"
-    path.write_text(json.dumps(summary, indent=2))
+    atomic.write_json(path, summary)
     ctx.log_metrics({k: float(v) for k, v in summary.items() if isinstance(v, int)})
     ctx.log_artifact(path)
     return summary

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import heapq
 import itertools
-import json
 import threading
 import time
 from collections.abc import Callable
@@ -26,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from wavelander import atomic
 from wavelander.config import RootConfig
 from wavelander.config.deploy import MavlinkSimConfig
 from wavelander.deploy import telemetry_messages as tm
@@ -493,7 +493,7 @@ def write_report(report: EndpointReport, ctx: Any) -> dict:
         "track": report.track,
     }
     path = ctx.run_dir / "endpoint.json"
-    path.write_text(json.dumps(summary, indent=2))
+    atomic.write_json(path, summary)
     metrics = {k: float(v) for k, v in summary.items() if isinstance(v, int)}
     if report.touchdown is not None:
         metrics.update({f"td_{k}": float(v) for k, v in report.touchdown.items() if not isinstance(v, str)})

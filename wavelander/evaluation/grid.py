@@ -21,6 +21,7 @@ from typing import Any
 import torch
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
+from wavelander import atomic
 from wavelander.config import RootConfig, compose
 from wavelander.config.vehicle import VehicleConfig
 from wavelander.config.wave import WaveConfig
@@ -156,7 +157,7 @@ def run_grid(
                     raise
     wall = time.perf_counter() - started
     rows.sort(key=_sort_key)
-    with open(path, "w", newline="") as handle:
+    with atomic.atomic_open(path, newline="") as handle:
         writer = csv.DictWriter(handle, fieldnames=EPISODE_FIELDS)
         writer.writeheader()
         writer.writerows({k: _csv_value(v) for k, v in row.items()} for row in rows)
@@ -223,7 +224,7 @@ def table_markdown(cells: list[dict], waves: list[str], vehicles: list[str], thr
 
 
 def write_traces(traces: list[Trace], path: Path) -> None:
-    with open(path, "w", newline="") as handle:
+    with atomic.atomic_open(path, newline="") as handle:
         writer = csv.writer(handle)
         columns = ["t", "h", "hdot", "v_ref", "tilt", "engaged", "contact"]
         writer.writerow(["vehicle", "wave", "strategy", "seed", *columns])

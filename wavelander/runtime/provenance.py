@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import getpass
 import platform
 import subprocess
 import sys
@@ -39,11 +40,22 @@ def package_versions() -> dict[str, str]:
     return versions
 
 
+def user_name() -> str:
+    """The login name of whoever started the run ('unknown' where the system cannot tell)."""
+    try:
+        return getpass.getuser()
+    except (KeyError, OSError):
+        return "unknown"
+
+
 def provenance(argv: list[str] | None = None) -> dict[str, object]:
     """Everything needed to say what produced a run."""
     commit, dirty = git_state()
+    argv = list(argv if argv is not None else sys.argv)
     return {
-        "command": " ".join(argv if argv is not None else sys.argv),
+        "command": " ".join(argv),
+        "source": argv[0] if argv else "wavelander",
+        "user": user_name(),
         "git_commit": commit,
         "git_dirty": dirty,
         "versions": package_versions(),

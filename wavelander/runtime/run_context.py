@@ -8,9 +8,10 @@ interrupt marks the run FAILED or KILLED, in MLflow and in the folder's status.j
 
 from __future__ import annotations
 
-import json
 import random
 import re
+import signal
+import threading
 import time
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
@@ -22,10 +23,11 @@ import numpy as np
 from omegaconf import OmegaConf
 from rich.console import Console
 
+from wavelander import atomic
 from wavelander.config.root import RootConfig
 from wavelander.errors import ConfigError, TrackingError
 from wavelander.runtime.provenance import provenance
-from wavelander.runtime.tracking import Tracker, resolve_uri
+from wavelander.runtime.tracking import PENDING_FILE, Tracker, resolve_uri
 
 
 def seed_everything(seed: int) -> None:
@@ -117,9 +119,52 @@ class RunContext:
         self.tracker.log_artifact(Path(path), artifact_path)
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised as an interrupt so that the run ends KILLED with status.json and its MLflow run final."""
+
+
+@contextmanager
+def terminate_as_interrupt() -> Iterator[None]:
+    """Turn SIGTERM into Terminated while the block runs (main thread only; the previous handler is restored)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum: int, frame: object) -> None:
+        raise Terminated(f"signal {signum}")
+
+    previous = signal.signal(signal.SIGTERM, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def run_tags(stage: str, overrides: list[str] | tuple[str, ...], origin: Mapping[str, Any], run_dir: Path) -> dict:
+    """The run's own tags and MLflow's system tags (source, commit, user, description) from its provenance."""
+    command = str(origin["command"])
+    return {
+        "stage": stage,
+        "overrides": " ".join(overrides),
+        "command": command,
+        "git_commit": str(origin["git_commit"]),
+        "git_dirty": str(origin["git_dirty"]),
+        "run_dir": str(run_dir.resolve()),
+        "mlflow.source.git.commit": str(origin["git_commit"]),
+        "mlflow.source.name": str(origin["source"]),
+        "mlflow.source.type": "LOCAL",
+        "mlflow.user": str(origin["user"]),
+        "mlflow.note.content": (
+            f"wavelander {stage}: `{command}`\n\noverrides: {' '.join(overrides) or '(none)'}\n\n"
+            f"run folder: {run_dir.resolve()}\n\ncommit {origin['git_commit']}"
+            f"{' (uncommitted changes)' if origin['git_dirty'] else ''}"
+        ),
+    }
+
+
 def _write_status(run_dir: Path, status: str, error: str | None = None) -> None:
     payload = {"status": status, "error": error, "finished_at": time.strftime("%Y-%m-%dT%H:%M:%S")}
-    (run_dir / "status.json").write_text(json.dumps(payload, indent=2))
+    atomic.write_json(run_dir / "status.json", payload)
 
 
 @contextmanager
@@ -143,22 +188,14 @@ def run_context(
     run_dir.mkdir(parents=True, exist_ok=True)
 
     structured = OmegaConf.structured(config)
-    (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(structured))
-    (run_dir / "overrides.txt").write_text("\n".join(overrides) + ("\n" if overrides else ""))
+    atomic.write_text(run_dir / "config.yaml", OmegaConf.to_yaml(structured))
+    atomic.write_text(run_dir / "overrides.txt", "\n".join(overrides) + ("\n" if overrides else ""))
     origin = provenance(argv)
-    (run_dir / "provenance.json").write_text(json.dumps(origin, indent=2))
+    atomic.write_json(run_dir / "provenance.json", origin)
 
-    tracker = Tracker(resolve_uri(config.tracking, output_dir), output_dir)
+    tracker = Tracker(resolve_uri(config.tracking, output_dir), output_dir, run_dir)
     if config.tracking.enabled:
-        tags = {
-            "stage": stage,
-            "overrides": " ".join(overrides),
-            "command": str(origin["command"]),
-            "git_commit": str(origin["git_commit"]),
-            "git_dirty": str(origin["git_dirty"]),
-            "run_dir": str(run_dir.resolve()),
-        }
-        tracker.start(config.tracking.experiment, label, tags, parent_run_id)
+        tracker.start(config.tracking.experiment, label, run_tags(stage, overrides, origin, run_dir), parent_run_id)
         tracker.log_params(flatten(OmegaConf.to_container(structured, resolve=True)))
         tracker.set_tags({f"version.{k}": v for k, v in origin["versions"].items()})
         tracker.log_artifact(run_dir / "config.yaml", None)
@@ -174,10 +211,13 @@ def run_context(
         overrides=list(overrides),
     )
     try:
-        yield ctx
-    except KeyboardInterrupt:
-        _write_status(run_dir, "KILLED", "interrupted")
+        with terminate_as_interrupt():
+            yield ctx
+    except KeyboardInterrupt as error:
+        _write_status(run_dir, "KILLED", "terminated" if isinstance(error, Terminated) else "interrupted")
         tracker.end("KILLED")
+        error.run_dir = run_dir
+        error.stage = stage
         raise
     except BaseException as error:
         _write_status(run_dir, "FAILED", f"{type(error).__name__}: {error}")
@@ -186,7 +226,8 @@ def run_context(
     _write_status(run_dir, "FINISHED")
     tracker.end("FINISHED")
     if config.tracking.enabled and tracker.error is not None:
+        listed = f"; what was not logged is listed in {run_dir / PENDING_FILE}" if tracker.pending()["queued"] else ""
         raise TrackingError(
-            f"results are in {run_dir}, but the MLflow store at {tracker.uri} failed ({tracker.error})",
+            f"results are in {run_dir}, but the MLflow store at {tracker.uri} failed ({tracker.error}){listed}",
             fix="make the store at tracking.uri / MLFLOW_TRACKING_URI reachable and writable, then re-run",
         )

@@ -1,23 +1,36 @@
 """MLflow tracking through one client object, so every stage logs the same way and failures are contained.
 
-The embedded default is a SQLite store under the output folder (no server to start). A store that cannot be
-reached never aborts a stage: the first failure is remembered, later calls are skipped, and the run context
-reports it once the stage's files are on disk.
+The embedded default is a SQLite store under the output folder (no server to start); it is created and migrated
+under a file lock, so that commands started together in a new folder do not race on the schema. A store that
+cannot be reached never aborts a stage: every call is queued, the queue is written in order whenever the store
+answers again (retried at most every RETRY_S seconds, and always when the run ends), and whatever is still queued
+when the run ends is listed in the run folder (PENDING_FILE) for the run context to report.
 """
 
 from __future__ import annotations
 
+import json
+import logging
 import os
-from collections.abc import Mapping
+import time
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
+from wavelander import atomic
 from wavelander.config.tracking import TrackingConfig
 
 PARAM_VALUE_LIMIT = 6000
 """MLflow's limit on the length of a parameter value."""
 BATCH_LIMIT = 100
 """MLflow's limit on parameters per log_batch call."""
+RETRY_S = 30.0
+"""Seconds between attempts to reach a store that failed (the run's end always tries once more)."""
+PENDING_FILE = "tracking_pending.json"
+"""File in the run folder listing what could not be logged when the run ended."""
+REJECTED_CODES = ("INVALID_PARAMETER_VALUE", "RESOURCE_ALREADY_EXISTS", "BAD_REQUEST")
+"""MLflow error codes that mean the store refused this one call (retrying it cannot help)."""
 
 
 def resolve_uri(tracking: TrackingConfig, output_dir: str | Path) -> str:
@@ -30,27 +43,68 @@ def resolve_uri(tracking: TrackingConfig, output_dir: str | Path) -> str:
 
 
 def _fail_fast() -> None:
-    """Bound MLflow's HTTP retries so an unreachable server is reported in seconds, not minutes."""
+    """Bound MLflow's HTTP retries so an unreachable server is reported in seconds, not minutes, and keep
+    MLflow's and alembic's own error logs off the terminal (the run context reports the cause in one line)."""
     os.environ.setdefault("MLFLOW_HTTP_REQUEST_MAX_RETRIES", "0")
     os.environ.setdefault("MLFLOW_HTTP_REQUEST_TIMEOUT", "10")
+    for name in ("mlflow", "alembic", "sqlalchemy"):
+        logging.getLogger(name).setLevel(logging.CRITICAL)
+
+
+def _one_line(error: BaseException) -> str:
+    text = str(error).strip()
+    if "readonly database" in text or "read-only" in text:
+        return f"{type(error).__name__}: the store is read-only (attempt to write a readonly database)"
+    return f"{type(error).__name__}: {text.splitlines()[0] if text else ''}"[:300]
+
+
+@contextmanager
+def store_lock(uri: str) -> Iterator[None]:
+    """Hold an exclusive file lock beside a SQLite store while it is created and migrated (no-op otherwise)."""
+    if not uri.startswith("sqlite:///"):
+        yield
+        return
+    import fcntl
+
+    database = Path(uri.removeprefix("sqlite:///"))
+    database.parent.mkdir(parents=True, exist_ok=True)
+    with open(database.with_name(f".{database.name}.lock"), "a") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
 
 
 class Tracker:
-    """One MLflow run: start, batched logging, artifacts, and the terminal status."""
+    """One MLflow run: start, batched logging, artifacts and the terminal status, surviving store outages."""
 
-    def __init__(self, uri: str, output_dir: str | Path) -> None:
+    def __init__(self, uri: str, output_dir: str | Path, run_dir: str | Path | None = None) -> None:
         self.uri = uri
         self.output_dir = Path(output_dir)
+        self.run_dir = Path(run_dir) if run_dir is not None else None
         self.run_id: str | None = None
         self.error: str | None = None
         self._client: Any = None
+        self._opening: tuple[str, str, dict[str, str]] | None = None
+        self._queue: list[tuple[str, tuple, dict]] = []
+        self._rejected: list[tuple[str, tuple, dict, str]] = []
+        self._failed_at: float | None = None
 
     def start(self, experiment: str, run_name: str, tags: Mapping[str, str], parent_run_id: str | None) -> None:
-        """Open the run (creating the experiment on first use); remember the error if the store is unreachable."""
+        """Open the run (creating the experiment on first use); an unreachable store is retried later."""
         _fail_fast()
-        try:
-            from mlflow.tracking import MlflowClient
+        all_tags = dict(tags)
+        if parent_run_id:
+            all_tags["mlflow.parentRunId"] = parent_run_id
+        self._opening = (experiment, run_name, all_tags)
+        self._flush(force=True)
 
+    def _open(self) -> None:
+        from mlflow.tracking import MlflowClient
+
+        experiment, run_name, tags = self._opening
+        with store_lock(self.uri):
             self._client = MlflowClient(tracking_uri=self.uri)
             found = self._client.get_experiment_by_name(experiment)
             if found is not None:
@@ -60,13 +114,8 @@ class Tracker:
                 if self.uri.startswith("sqlite:"):
                     location = (self.output_dir.resolve() / "mlartifacts").as_uri()
                 experiment_id = self._create_experiment(experiment, location)
-            all_tags = dict(tags)
-            if parent_run_id:
-                all_tags["mlflow.parentRunId"] = parent_run_id
-            run = self._client.create_run(experiment_id, run_name=run_name, tags=all_tags)
-            self.run_id = run.info.run_id
-        except Exception as error:
-            self.error = f"{type(error).__name__}: {str(error).splitlines()[0] if str(error) else ''}"
+        run = self._client.create_run(experiment_id, run_name=run_name, tags=tags)
+        self.run_id = run.info.run_id
 
     def _create_experiment(self, experiment: str, location: str | None) -> str:
         """Create the experiment; a concurrent creator winning the race is fine."""
@@ -78,18 +127,39 @@ class Tracker:
                 raise
             return found.experiment_id
 
-    def _call(self, method: str, *args: Any, **kwargs: Any) -> None:
-        if self.run_id is None or self.error is not None:
+    def _flush(self, force: bool = False) -> None:
+        """Write the queue in order; stop at the first failure and remember it."""
+        if self._opening is None:
+            return
+        if not force and self._failed_at is not None and time.monotonic() - self._failed_at < RETRY_S:
             return
         try:
-            getattr(self._client, method)(self.run_id, *args, **kwargs)
+            if self.run_id is None:
+                self._open()
+            while self._queue:
+                method, args, kwargs = self._queue[0]
+                try:
+                    getattr(self._client, method)(self.run_id, *args, **kwargs)
+                except Exception as error:
+                    if getattr(error, "error_code", None) not in REJECTED_CODES:
+                        raise
+                    self._rejected.append((method, args, kwargs, _one_line(error)))
+                self._queue.pop(0)
         except Exception as error:
-            self.error = f"{type(error).__name__}: {str(error).splitlines()[0] if str(error) else ''}"
+            self.error = _one_line(error)
+            self._failed_at = time.monotonic()
+            return
+        self._failed_at = None
+        self.error = self._rejected[-1][3] if self._rejected else None
+
+    def _call(self, method: str, *args: Any, **kwargs: Any) -> None:
+        if self._opening is None:
+            return
+        self._queue.append((method, args, kwargs))
+        self._flush()
 
     def log_metrics(self, metrics: Mapping[str, float], step: int | None) -> None:
         """All metrics of one step in one call."""
-        import time
-
         from mlflow.entities import Metric
 
         stamp = int(time.time() * 1000)
@@ -119,5 +189,32 @@ class Tracker:
             self._call("log_artifact", str(path), artifact_path)
 
     def end(self, status: str) -> None:
-        """Mark the run FINISHED, FAILED or KILLED."""
-        self._call("set_terminated", status=status)
+        """Mark the run FINISHED, FAILED or KILLED, after writing everything still queued; list what could not be
+        written in the run folder."""
+        if self._opening is None:
+            return
+        self._queue.append(("set_terminated", (), {"status": status}))
+        self._flush(force=True)
+        if (self._queue or self._rejected) and self.run_dir is not None:
+            atomic.write_json(self.run_dir / PENDING_FILE, self.pending())
+
+    def pending(self) -> dict[str, Any]:
+        """What was not logged: calls still queued (the store was unreachable) and calls the store refused."""
+        return {
+            "uri": self.uri,
+            "run_id": self.run_id,
+            "error": self.error,
+            "queued": [_describe(m, a, k) for m, a, k in self._queue],
+            "rejected": [{**_describe(m, a, k), "error": why} for m, a, k, why in self._rejected],
+        }
+
+
+def _describe(method: str, args: tuple, kwargs: dict) -> dict[str, Any]:
+    """A queued call as plain JSON: metrics with step and timestamp, params and tags as key/value pairs."""
+    entry: dict[str, Any] = {"call": method, "args": [str(a) for a in args]}
+    for name in ("metrics", "params", "tags"):
+        if name in kwargs:
+            entry[name] = [json.loads(json.dumps(dict(item), default=str)) for item in kwargs[name]]
+    if "status" in kwargs:
+        entry["status"] = kwargs["status"]
+    return entry

@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-import json
-
+from wavelander import atomic
 from wavelander.ablation.cell import PLAN, read_result
 from wavelander.ablation.launch import launch, sweep_plan
 from wavelander.ablation.report import write_report
@@ -15,7 +14,7 @@ from wavelander.runtime.run_context import RunContext
 def run(config: RootConfig, ctx: RunContext, sweep: Sweep) -> None:
     """Run every unfinished cell of the sweep and write ablation.md, ablation.csv and ablation.png."""
     plan = sweep_plan(config, ctx, sweep)
-    (ctx.run_dir / PLAN).write_text(json.dumps(plan, indent=2))
+    atomic.write_json(ctx.run_dir / PLAN, plan)
     todo = []
     for cell in plan["cells"]:
         done = read_result(ctx.run_dir / "cells" / cell["slug"])

@@ -8,11 +8,11 @@ alone; episode i takes the evaluation's initial state and pad motion of seed i (
 from __future__ import annotations
 
 import csv
-import json
 
 import numpy as np
 from rich.table import Table
 
+from wavelander import atomic
 from wavelander.config import RootConfig
 from wavelander.deploy.commander import build_commander
 from wavelander.deploy.compare import FIELDS, summarise
@@ -57,12 +57,12 @@ def run(config: RootConfig, ctx: RunContext) -> None:
     finally:
         rendered.close()
     path = ctx.run_dir / "perception.csv"
-    with path.open("w", newline="") as f:
+    with atomic.atomic_open(path, newline="") as f:
         writer = csv.DictWriter(f, fieldnames=FIELDS)
         writer.writeheader()
         writer.writerows(rows)
     summary = {p: summarise([r for r in rows if r["perception"] == p]) for p in ("state", "apriltag")}
-    (ctx.run_dir / "perception.json").write_text(json.dumps(summary, indent=2))
+    atomic.write_json(ctx.run_dir / "perception.json", summary)
     table = Table(title=f"{config.vehicle.name}, wave={config.wave.name}, {seeds} paired seeds: tag pose source")
     for column in ("perception", *next(iter(summary.values())).keys()):
         table.add_column(column, justify="right")

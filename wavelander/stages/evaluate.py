@@ -3,9 +3,9 @@ figures and MLflow logs."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
+from wavelander import atomic
 from wavelander.config import RootConfig
 from wavelander.evaluation import figures
 from wavelander.evaluation.grid import cell_configs, run_grid, summarise, table_markdown, write_traces
@@ -42,8 +42,8 @@ def run(config: RootConfig, ctx: RunContext) -> None:
         "sim_s_per_wall_s": simulated / wall if wall > 0 else None,
         "cells": cells,
     }
-    (out / "summary.json").write_text(json.dumps(summary, indent=2))
-    (out / "table.md").write_text(table_markdown(cells, wave_names, vehicle_names, config.eval.success_threshold))
+    atomic.write_json(out / "summary.json", summary)
+    atomic.write_text(out / "table.md", table_markdown(cells, wave_names, vehicle_names, config.eval.success_threshold))
     figures.stacked_bins(cells, wave_names, out / "theta_td_bins.png")
     figures.cdf(rows, wave_names, config.eval.success_threshold, out / "theta_td_cdf.png")
     if traces:

@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-import json
-
 import numpy as np
 
+from wavelander import atomic
 from wavelander.config import RootConfig
 from wavelander.deploy.commander import build_commander
 from wavelander.deploy.loop import fly_in_process, true_tag
@@ -79,7 +78,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
         if isinstance(measure, RenderedTag):
             measure.close()
     summary = {"perception": perception, "frames": video.frames, "fps": fps, "episodes": rows}
-    (ctx.run_dir / "render.json").write_text(json.dumps(summary, indent=2))
+    atomic.write_json(ctx.run_dir / "render.json", summary)
     landed = [r["touchdown"] for r in rows if r["touchdown"] is not None]
     ctx.log_metrics(
         {

@@ -3,11 +3,11 @@ checkpoint."""
 
 from __future__ import annotations
 
-import json
 import time
 
 import torch
 
+from wavelander import atomic
 from wavelander.config.root import RootConfig
 from wavelander.errors import ConfigError
 from wavelander.runtime.run_context import RunContext
@@ -48,7 +48,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
         "exported_from": str(final),
         "exported_iteration": int(load_checkpoint(final)["iter"]),
     }
-    (ctx.run_dir / "training_summary.json").write_text(json.dumps(summary, indent=2))
+    atomic.write_json(ctx.run_dir / "training_summary.json", summary)
     ctx.log_metrics({"Summary/best_success": trainer.best_success, "Summary/wall_time_s": summary["wall_time_s"]})
     ctx.console.print(
         f"best validation success {trainer.best_success:.3f} at iteration {trainer.best_iteration} "

@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-import json
-
 from rich.table import Table
 
+from wavelander import atomic
 from wavelander.config.root import RootConfig
 from wavelander.motion.statistics import plot_trajectories, sample_trajectories, wave_statistics
 from wavelander.runtime.run_context import RunContext
@@ -16,7 +15,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
     seeds, duration_s = config.waves.seeds, config.waves.duration_s
     trajectory = sample_trajectories(config, seeds, duration_s)
     stats = wave_statistics(trajectory, config.eval.success_threshold)
-    (ctx.run_dir / "waves.json").write_text(json.dumps({"wave": config.wave.name, "seeds": seeds, **stats}, indent=2))
+    atomic.write_json(ctx.run_dir / "waves.json", {"wave": config.wave.name, "seeds": seeds, **stats})
     figure = ctx.run_dir / "waves.png"
     plot_trajectories(trajectory, f"wave={config.wave.name}, {seeds} seeds", str(figure), config.eval.success_threshold)
 

@@ -10,7 +10,6 @@ is exported.
 from __future__ import annotations
 
 import copy
-import json
 import warnings
 from pathlib import Path
 from typing import Any
@@ -20,6 +19,7 @@ from rsl_rl.models import RNNModel
 from tensordict import TensorDict
 from torch import nn
 
+from wavelander import atomic
 from wavelander.config.root import RootConfig
 from wavelander.errors import CheckpointError
 from wavelander.landing.observation import OBSERVATION_NAMES, OBSERVATION_SIZE, OBSERVATION_UNITS
@@ -109,7 +109,7 @@ def write_exported(policy: InferencePolicy, out_dir: Path, metadata: dict[str, A
             opset_version=18,
             dynamo=False,
         )
-    (out_dir / "policy.json").write_text(json.dumps(metadata, indent=2))
+    atomic.write_json(out_dir / "policy.json", metadata)
     return out_dir
 
 

@@ -15,6 +15,7 @@ from typing import Any
 
 from rsl_rl.utils.log_writer import LogWriter
 
+from wavelander import atomic
 from wavelander.runtime.run_context import RunContext
 
 _BOUND: list[RunContext] = []
@@ -66,7 +67,7 @@ class MlflowLogWriter(LogWriter):
     def store_config(self, env_cfg: dict | object, train_cfg: dict) -> None:
         """Write rsl-rl's resolved runner config beside the run config and log it once."""
         path = self.ctx.run_dir / "rsl_rl.json"
-        path.write_text(json.dumps({"runner": train_cfg, "env": env_cfg}, indent=2, default=str))
+        atomic.write_text(path, json.dumps({"runner": train_cfg, "env": env_cfg}, indent=2, default=str))
         self.ctx.log_artifact(path)
 
     def save_model(self, model_path: str, it: int) -> None:

@@ -1,0 +1,98 @@
+"""Every way a run ends short of SIGKILL leaves status.json and its MLflow run final, with MLflow's system tags;
+commands started together on a fresh store each get their run."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+from mlflow.tracking import MlflowClient
+
+from wavelander.config import compose
+from wavelander.runtime.run_context import run_context
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _client(tmp_path: Path) -> MlflowClient:
+    return MlflowClient(tracking_uri=f"sqlite:///{tmp_path}/mlflow.db")
+
+
+def _python(code: str, *args: str) -> subprocess.Popen:
+    environment = {**os.environ, "PYTHONPATH": str(ROOT)}
+    environment.pop("MLFLOW_TRACKING_URI", None)
+    return subprocess.Popen([sys.executable, "-c", textwrap.dedent(code), *args], env=environment)
+
+
+def _wait_for(path: Path, timeout: float = 240.0) -> None:
+    deadline = time.monotonic() + timeout
+    while not path.exists():
+        assert time.monotonic() < deadline, f"{path} never appeared"
+        time.sleep(0.2)
+
+
+def test_runs_carry_mlflow_system_tags_and_a_description(tmp_path: Path, isolated: list[str]) -> None:
+    with run_context(compose(isolated), "demo", isolated, argv=["wavelander", "demo", "seed=3"]) as ctx:
+        pass
+    origin = json.loads((ctx.run_dir / "provenance.json").read_text())
+    tags = _client(tmp_path).get_run(ctx.mlflow_run_id).data.tags
+    assert tags["mlflow.source.git.commit"] == origin["git_commit"]
+    assert tags["mlflow.source.name"] == "wavelander"
+    assert tags["mlflow.source.type"] == "LOCAL"
+    assert tags["mlflow.user"] == origin["user"] != ""
+    assert "wavelander demo seed=3" in tags["mlflow.note.content"]
+    assert str(ctx.run_dir.resolve()) in tags["mlflow.note.content"]
+
+
+SLEEPER = """
+    import sys, time
+    from pathlib import Path
+    from wavelander.config import compose
+    from wavelander.runtime.run_context import run_context
+
+    out = Path(sys.argv[1])
+    overrides = [f"output_dir={out}", f"tracking.uri=sqlite:///{out}/mlflow.db"]
+    with run_context(compose(overrides), "demo", overrides) as ctx:
+        (out / "ready").write_text(str(ctx.run_dir))
+        time.sleep(600)
+"""
+
+
+def test_sigterm_ends_the_run_killed_in_the_folder_and_in_mlflow(tmp_path: Path) -> None:
+    process = _python(SLEEPER, str(tmp_path))
+    _wait_for(tmp_path / "ready")
+    process.send_signal(signal.SIGTERM)
+    assert process.wait(timeout=120) != 0
+    run_dir = Path((tmp_path / "ready").read_text())
+    status = json.loads((run_dir / "status.json").read_text())
+    assert status["status"] == "KILLED"
+    (run,) = _client(tmp_path).search_runs([_client(tmp_path).get_experiment_by_name("wavelander").experiment_id])
+    assert run.info.status == "KILLED"
+
+
+STARTER = """
+    import sys
+    from pathlib import Path
+    from wavelander.config import compose
+    from wavelander.runtime.run_context import run_context
+
+    out = Path(sys.argv[1])
+    overrides = [f"output_dir={out}", f"tracking.uri=sqlite:///{out}/mlflow.db", f"run_name=demo{sys.argv[2]}"]
+    with run_context(compose(overrides), "demo", overrides):
+        pass
+"""
+
+
+def test_commands_started_together_on_a_fresh_store_each_get_their_run(tmp_path: Path) -> None:
+    processes = [_python(STARTER, str(tmp_path), str(i)) for i in range(3)]
+    assert [p.wait(timeout=300) for p in processes] == [0, 0, 0]
+    client = _client(tmp_path)
+    runs = client.search_runs([client.get_experiment_by_name("wavelander").experiment_id])
+    assert sorted(r.info.run_name for r in runs) == ["demo0", "demo1", "demo2"]
+    assert all(r.info.status == "FINISHED" for r in runs)
