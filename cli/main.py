@@ -6,7 +6,6 @@ Heavy libraries (torch, MuJoCo, MLflow, Hydra) are imported inside the commands,
 
 from __future__ import annotations
 
-import re
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -30,20 +29,11 @@ DryRun = Annotated[bool, typer.Option("--dry-run", help="Print the composed conf
 
 
 def _flags(settings: dict[str, object]) -> list[str]:
+    from wavelander.config.compose import quote_value
+
     """The flags given on the command line as config overrides (None: not given), placed before the user's own
     overrides; composing them validates them and the run's config.yaml and MLflow params record them."""
-    return [f"{key}={_override_value(value)}" for key, value in settings.items() if value is not None]
-
-
-def _override_value(value: object) -> str:
-    """A value in Hydra's override grammar: strings single-quoted, with Hydra's escapes (a quote, and the
-    backslashes before a quote or at the end, are escaped)."""
-    if isinstance(value, bool):
-        return str(value).lower()
-    if isinstance(value, (int, float)):
-        return repr(value)
-    text = re.sub(r"(\\*)'", lambda m: m.group(1) * 2 + "\\'", str(value))
-    return "'" + re.sub(r"(\\+)$", lambda m: m.group(1) * 2, text) + "'"
+    return [f"{key}={quote_value(value)}" for key, value in settings.items() if value is not None]
 
 
 def _fail(message: str, code: int) -> typer.Exit:
@@ -166,7 +156,8 @@ def ablate(
     """Sweep config values in Hydra syntax (a=1,2 b=range(3) c=glob(*)); train, export and evaluate each cell."""
 
     def action() -> None:
-        from wavelander.ablation.launch import check_size, describe, sweep_dir
+        from wavelander.ablation.launch import check_size, describe
+        from wavelander.ablation.plan import build_plan, sweep_dir
         from wavelander.ablation.sweep import expand
         from wavelander.config import compose
         from wavelander.runtime.registry import run_stage
@@ -176,11 +167,12 @@ def ablate(
         sweep = expand(settings + (overrides or []))
         config = compose(list(sweep.fixed))
         check_size(config, sweep, yes)
+        plan = build_plan(config, sweep)
         if dry_run:
-            describe(config, sweep)
+            describe(config, sweep, plan)
             return
         folder = sweep_dir(config, sweep)
-        run_stage("ablate", config, list(sweep.fixed), argv=sys.argv, run_dir=folder, sweep=sweep)
+        run_stage("ablate", config, list(sweep.fixed), argv=sys.argv, run_dir=folder, plan=plan)
         typer.echo(f"sweep folder: {folder}")
 
     _guarded(action)

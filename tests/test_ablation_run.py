@@ -33,7 +33,8 @@ def _train_runs(sweep: Path, slug_start: str) -> int:
 def test_sweep_runs_cells_in_parallel_survives_a_failed_cell_and_resumes(tmp_path: Path, monkeypatch) -> None:
     monkeypatch.delenv("MLFLOW_TRACKING_URI", raising=False)
     code, output = _sweep(tmp_path, "--launcher", "joblib", "--n-jobs", "2")
-    assert code == 0, output
+    assert code == 1, output
+    assert "1 of 2 cell(s) did not finish" in output
     sweep = next((tmp_path / "ablate").iterdir())
     rows = json.loads((sweep / "ablation.json").read_text())
     assert [r["status"] for r in rows] == ["FINISHED", "FAILED"]
@@ -56,12 +57,13 @@ def test_sweep_runs_cells_in_parallel_survives_a_failed_cell_and_resumes(tmp_pat
     assert all(r.info.status == "FINISHED" for r in children if r.data.tags["stage"] == "evaluate")
 
     code, output = _sweep(tmp_path)
-    assert code == 0, output
+    assert code == 1, output
     assert "finished before: skipped" in output
-    assert _train_runs(sweep, "ppo.activation=elu") == 1
+    assert _train_runs(sweep, "ppo.activation-elu") == 1
 
-    (next(p for p in (sweep / "cells").iterdir() if p.name.startswith("ppo.activation=elu")) / "result.json").unlink()
+    (next(p for p in (sweep / "cells").iterdir() if p.name.startswith("ppo.activation-elu")) / "result.json").unlink()
     code, output = _sweep(tmp_path)
-    assert code == 0, output
-    assert _train_runs(sweep, "ppo.activation=elu") == 2
+    assert code == 1, output
+    assert "finished before: reused" in output
+    assert _train_runs(sweep, "ppo.activation-elu") == 1
     assert [r["status"] for r in json.loads((sweep / "ablation.json").read_text())] == ["FINISHED", "FAILED"]

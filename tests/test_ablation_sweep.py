@@ -6,7 +6,9 @@ import pytest
 from typer.testing import CliRunner
 from wavelander.cli.main import app
 
+from wavelander.ablation.plan import build_plan
 from wavelander.ablation.sweep import expand
+from wavelander.config import compose
 from wavelander.errors import ConfigError
 
 
@@ -37,9 +39,9 @@ def test_range_choice_and_glob_are_hydras() -> None:
 
 
 def test_cell_folders_are_stable_and_distinct() -> None:
-    first, again = expand(["reward.w_a=0.1,0.2"]), expand(["reward.w_a=0.1,0.2"])
-    assert [c.slug for c in first.cells] == [c.slug for c in again.cells]
-    assert len({c.slug for c in first.cells}) == 2
+    first, again = (build_plan(compose([]), expand(["reward.w_a=0.1,0.2"])) for _ in range(2))
+    assert [c["slug"] for c in first["cells"]] == [c["slug"] for c in again["cells"]]
+    assert len({c["slug"] for c in first["cells"]}) == 2
 
 
 @pytest.mark.parametrize(

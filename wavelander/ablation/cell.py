@@ -13,8 +13,11 @@ from pathlib import Path
 from typing import Any
 
 from wavelander import atomic
-from wavelander.config.compose import compose
+from wavelander.ablation.plan import eval_overrides as plan_eval_overrides
+from wavelander.config.compose import compose, quote_value
 from wavelander.runtime.registry import run_stage, stage_overrides
+from wavelander.runtime.run_context import RunContext
+from wavelander.training.checkpoint import periodic_checkpoints
 
 PLAN = "cells.json"
 """File in the sweep folder that lists the fixed overrides, the cells and the evaluation settings."""
@@ -27,23 +30,26 @@ def read_plan(sweep_dir: Path) -> dict[str, Any]:
     return json.loads((sweep_dir / PLAN).read_text())
 
 
-def read_result(cell_dir: Path) -> dict[str, Any] | None:
+def read_result(cell_dir: Path, name: str = RESULT) -> dict[str, Any] | None:
     """A cell's recorded outcome, None if it never finished writing one (not run, or interrupted)."""
     try:
-        return json.loads((cell_dir / RESULT).read_text())
+        return json.loads((cell_dir / name).read_text())
     except (OSError, json.JSONDecodeError):
         return None
 
 
-def _eval_overrides(plan: dict[str, Any], policy: Path) -> list[str]:
-    return [
-        f"seed={plan['eval_seed']}",
-        f"eval.seeds={plan['seeds']}",
-        f"eval.vehicles=[{','.join(plan['vehicles'])}]",
-        f"eval.waves=[{','.join(plan['waves'])}]",
-        "eval.strategies=[wavelander]",
-        f"eval.policy='{policy}'",
-    ]
+def train_policy(train_dir: Path, overrides: list[str], ctx: RunContext) -> Path:
+    """Train one seed of a cell into train_dir: reused when it finished before, resumed from its latest
+    checkpoint when it was interrupted, trained from scratch otherwise."""
+    status = read_result(train_dir, "status.json") or {}
+    if status.get("status") == "FINISHED" and (train_dir / "exported" / "policy.pt").is_file():
+        ctx.console.print(f"{train_dir} finished before: reused")
+        return train_dir
+    if periodic_checkpoints(train_dir):
+        ctx.console.print(f"{train_dir} was interrupted: resuming from its latest checkpoint")
+        overrides = [*overrides, f"resume={quote_value(str(train_dir))}"]
+    overrides = stage_overrides("train", overrides)
+    return run_stage("train", compose(overrides), overrides, parent_run_id=ctx.mlflow_run_id, run_dir=train_dir)
 
 
 def run_cell(sweep_dir: Path, index: int, parent_run_id: str | None, threads: int | None = None) -> dict[str, Any]:
@@ -53,14 +59,14 @@ def run_cell(sweep_dir: Path, index: int, parent_run_id: str | None, threads: in
     cell_dir = sweep_dir / "cells" / cell["slug"]
     cell_dir.mkdir(parents=True, exist_ok=True)
     (cell_dir / RESULT).unlink(missing_ok=True)
-    where = [f"output_dir='{cell_dir}'", f"tracking.uri='{plan['tracking_uri']}'"]
+    where = [f"output_dir={quote_value(str(cell_dir))}", f"tracking.uri={quote_value(plan['tracking_uri'])}"]
     if threads:
         import torch
 
         torch.set_num_threads(threads)
         where += [f"ppo.torch_threads={threads}", f"eval.threads={threads}"]
     base = [*plan["fixed"], *cell["overrides"], *where]
-    result: dict[str, Any] = {"index": index, "overrides": cell["overrides"], "runs": []}
+    result: dict[str, Any] = {"index": index, "overrides": cell["overrides"], "identity": cell["identity"], "runs": []}
     try:
         from wavelander.runtime.run_context import run_context
 
@@ -68,18 +74,19 @@ def run_cell(sweep_dir: Path, index: int, parent_run_id: str | None, threads: in
             compose(base), "ablate-cell", cell["overrides"], parent_run_id=parent_run_id, run_dir=cell_dir
         ) as ctx:
             ctx.set_tags({f"cell.{o.split('=', 1)[0]}": o.split("=", 1)[1] for o in cell["overrides"]})
+            ctx.set_tags({"cell.identity": cell["identity"]})
             for offset in range(plan["train_seeds"]):
-                train_overrides = stage_overrides("train", [*base, f"seed={plan['eval_seed'] + offset}"])
-                train_dir = run_stage(
-                    "train", compose(train_overrides), train_overrides, parent_run_id=ctx.mlflow_run_id
-                )
-                eval_overrides = [*base, *_eval_overrides(plan, train_dir / "exported" / "policy.pt")]
+                seed = plan["eval_seed"] + offset
+                train_dir = train_policy(cell_dir / "train" / f"seed-{seed}", [*base, f"seed={seed}"], ctx)
+                eval_overrides = [*base, *plan_eval_overrides(plan, train_dir / "exported" / "policy.pt")]
                 eval_dir = run_stage(
-                    "evaluate", compose(eval_overrides), eval_overrides, parent_run_id=ctx.mlflow_run_id
+                    "evaluate",
+                    compose(eval_overrides),
+                    eval_overrides,
+                    parent_run_id=ctx.mlflow_run_id,
+                    run_dir=cell_dir / "evaluate" / f"seed-{seed}",
                 )
-                result["runs"].append(
-                    {"train_seed": plan["eval_seed"] + offset, "train_dir": str(train_dir), "eval_dir": str(eval_dir)}
-                )
+                result["runs"].append({"train_seed": seed, "train_dir": str(train_dir), "eval_dir": str(eval_dir)})
         result["status"] = "FINISHED"
     except BaseException as error:
         result["status"] = "FAILED"

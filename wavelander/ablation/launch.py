@@ -1,7 +1,7 @@
 """Plan an ablation sweep's cells and launch those not yet finished through Hydra (stage `ablate`).
 
-Re-running the same command reuses its sweep folder (named after the command's overrides): cells whose
-result.json says FINISHED for the same overrides are skipped, failed or interrupted ones are run again.
+Re-running the same command reuses its sweep folder (wavelander.ablation.plan.sweep_dir): cells whose result.json
+says FINISHED for the same identity are skipped, failed or interrupted ones are run again.
 """
 
 from __future__ import annotations
@@ -11,27 +11,14 @@ import os
 import signal
 import subprocess
 import sys
-from pathlib import Path
 
-from wavelander.ablation.sweep import NOT_SWEEPABLE, Sweep
+from wavelander.ablation.sweep import Sweep
 from wavelander.config.root import RootConfig
 from wavelander.errors import ConfigError
-from wavelander.runtime.run_context import RunContext, run_label
+from wavelander.runtime.run_context import RunContext
 
 STOP_GRACE_S = 60.0
 """Seconds the launched cells get to record an interrupt before they are terminated, then killed."""
-PAPER_BOUNDS = ["30deg", "40deg", "60deg"]
-"""Evaluation waves of a cell when neither ablation.waves nor a wave is given."""
-
-
-def sweep_dir(config: RootConfig, sweep: Sweep) -> Path:
-    """The sweep's folder: the same command gives the same folder, which is what makes a re-run resume."""
-    identity = [o for o in sweep.fixed if not any(o.startswith(k) for k in NOT_SWEEPABLE)]
-    swept = [
-        "=".join([key, "+".join(sorted({c.overrides[i].split("=", 1)[1] for c in sweep.cells}))])
-        for i, key in enumerate(sweep.swept_keys)
-    ]
-    return Path(config.output_dir) / "ablate" / run_label("sweep", [*swept, *identity])
 
 
 def check_size(config: RootConfig, sweep: Sweep, yes: bool) -> None:
@@ -43,13 +30,7 @@ def check_size(config: RootConfig, sweep: Sweep, yes: bool) -> None:
         )
 
 
-def eval_waves(config: RootConfig, sweep: Sweep) -> list[str]:
-    """Waves each cell is evaluated on: ablation.waves, else the wave the command gave, else 30/40/60 deg."""
-    given_wave = next((o.split("=", 1)[1] for o in sweep.fixed if o.startswith("wave=")), None)
-    return list(config.ablation.waves or ([given_wave] if given_wave else PAPER_BOUNDS))
-
-
-def describe(config: RootConfig, sweep: Sweep) -> None:
+def describe(config: RootConfig, sweep: Sweep, plan: dict) -> None:
     """Print the cells and what each will run (for --dry-run)."""
     from rich.console import Console
 
@@ -57,31 +38,16 @@ def describe(config: RootConfig, sweep: Sweep) -> None:
     from wavelander.runtime.registry import stage_overrides
 
     console = Console()
-    waves = eval_waves(config, sweep)
+    waves = plan["waves"]
     console.print(f"{len(sweep.cells)} cell(s); fixed: {' '.join(sweep.fixed) or '(none)'}")
-    for cell in sweep.cells:
+    for cell, planned in zip(sweep.cells, plan["cells"], strict=True):
         train = compose(stage_overrides("train", [*sweep.fixed, *cell.overrides]))
         console.print(
             f"  cell {cell.index}: {' '.join(cell.overrides)} -> train wave={train.wave.name} ppo={train.ppo.name} "
             f"({train.ppo.num_envs} envs x {train.ppo.max_iterations} iterations) x {config.ablation.train_seeds} "
             f"seed(s), export, evaluate on {'/'.join(config.ablation.vehicles)} x {'/'.join(waves)} "
-            f"x {config.ablation.seeds} paired seeds"
+            f"x {config.ablation.seeds} paired seeds [cells/{planned['slug']}]"
         )
-
-
-def sweep_plan(config: RootConfig, ctx: RunContext, sweep: Sweep) -> dict:
-    waves = eval_waves(config, sweep)
-    return {
-        "fixed": list(sweep.fixed),
-        "swept_keys": list(sweep.swept_keys),
-        "cells": [{"index": c.index, "overrides": list(c.overrides), "slug": c.slug} for c in sweep.cells],
-        "seeds": config.ablation.seeds,
-        "train_seeds": config.ablation.train_seeds,
-        "eval_seed": config.seed,
-        "vehicles": list(config.ablation.vehicles),
-        "waves": list(waves),
-        "tracking_uri": ctx.tracker.uri,
-    }
 
 
 def launch(config: RootConfig, ctx: RunContext, indices: list[int]) -> None:

@@ -6,8 +6,6 @@ non-sweep overrides are fixed for every cell. Every cell is composed and validat
 
 from __future__ import annotations
 
-import hashlib
-import re
 from dataclasses import dataclass
 
 from hydra import initialize_config_dir
@@ -31,13 +29,6 @@ class Cell:
     """Position in the expanded sweep (the first cell is the reference of the paired tests)."""
     overrides: tuple[str, ...]
     """The swept key=value pairs of this cell."""
-
-    @property
-    def slug(self) -> str:
-        """Folder name: readable overrides plus a short hash, stable across re-runs of the same sweep."""
-        text = "_".join(self.overrides)
-        digest = hashlib.sha1(text.encode()).hexdigest()[:8]
-        return f"{re.sub(r'[^A-Za-z0-9.=_-]+', '', text)[:80]}-{digest}"
 
 
 @dataclass(frozen=True)

@@ -67,6 +67,17 @@ def _omegaconf_error(error: OmegaConfBaseException) -> ConfigError:
     return ConfigError(str(error).splitlines()[0], fix="check your overrides")
 
 
+def quote_value(value: object) -> str:
+    """A value in Hydra's override grammar: strings single-quoted, with Hydra's escapes (a quote, and the
+    backslashes before a quote or at the end, are escaped)."""
+    if isinstance(value, bool):
+        return str(value).lower()
+    if isinstance(value, (int, float)):
+        return repr(value)
+    text = re.sub(r"(\\*)'", lambda m: m.group(1) * 2 + "\\'", str(value))
+    return "'" + re.sub(r"(\\+)$", lambda m: m.group(1) * 2, text) + "'"
+
+
 def compose_dict(overrides: list[str]) -> DictConfig:
     """Compose conf/config.yaml with the overrides into a typed DictConfig (no range checks yet)."""
     register_schemas()

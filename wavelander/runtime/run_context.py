@@ -66,10 +66,16 @@ PLACEMENT_KEYS = ("output_dir", "tracking.", "run_name")
 """Override keys that say where a run is logged, not what it is; left out of run names."""
 
 
+def safe_name(text: str) -> str:
+    """text as a folder name free of Hydra's special characters (so that it can be given back as an override
+    value unquoted): '=' becomes '-', '/' and ',' become '_', anything else outside [A-Za-z0-9._-] is dropped."""
+    return re.sub(r"[^A-Za-z0-9._-]+", "", text.replace("=", "-").replace("/", "_").replace(",", "_"))
+
+
 def run_label(stage: str, overrides: list[str] | tuple[str, ...]) -> str:
     """A run name that says what makes the run unique: the stage and its overrides."""
     kept = [o for o in overrides if not o.startswith(PLACEMENT_KEYS)]
-    parts = [re.sub(r"[^A-Za-z0-9.=+_-]+", "", o.replace("/", "_"))[:40] for o in kept]
+    parts = [safe_name(o)[:40] for o in kept]
     return "_".join([stage, *[p for p in parts if p]])[:100]
 
 
@@ -181,7 +187,7 @@ def run_context(
     """Run a stage: seed, create the run folder, open the MLflow run, close it with the right status."""
     device = resolve_device(config.device)
     seed_everything(config.seed)
-    label = config.run_name or run_label(stage, list(overrides))
+    label = safe_name(config.run_name) if config.run_name else run_label(stage, list(overrides))
     output_dir = Path(config.output_dir)
     if run_dir is None:
         run_dir = _new_run_dir(output_dir / stage, label)
