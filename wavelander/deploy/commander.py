@@ -39,8 +39,10 @@ class Decision:
 
 
 def guard_setpoint(v_ned: np.ndarray, fresh: bool) -> np.ndarray:
-    """The last line of defence: a setpoint built without a fresh estimate never descends (NED z > 0)."""
+    """The last line of defence: a setpoint built without a fresh estimate never descends (NED z > 0), and a
+    non-finite component is never sent (it becomes 0: hold on that axis)."""
     v = np.array(v_ned, dtype=float)
+    v[~np.isfinite(v)] = 0.0
     if not fresh:
         v[2] = min(v[2], 0.0)
     return v
@@ -137,6 +139,8 @@ class Commander:
         if not self.engaged:
             return Decision(enu_to_ned([*v_xy, 0.0]), "wait", "aligning")
         v_z = float(self.policy.act(obs.astype(np.float32))[0])
+        if not np.isfinite(v_z):
+            return self.failsafe(f"policy output is non-finite ({v_z}) for observation {obs[0].round(3).tolist()}", now)
         return Decision(enu_to_ned([*v_xy, v_z]), "policy", f"engaged: h={state.h:.3f} m")
 
     def lateral(self, error: np.ndarray, rate: np.ndarray) -> np.ndarray:

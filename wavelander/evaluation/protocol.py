@@ -68,6 +68,8 @@ NO_TOUCHDOWN = {
     "contact": "none",
 }
 """The touchdown columns of an episode that timed out."""
+NONFINITE = {**NO_TOUCHDOWN, "contact": "nonfinite_command"}
+"""The touchdown columns of an episode ended because its strategy commanded NaN or inf (a named failure)."""
 
 
 @dataclass(frozen=True)
@@ -109,7 +111,7 @@ class EpisodeBatch:
     PER_EPISODE = (
         "ids", "pose", "rate", "pad_velocity", "strategy_of", "noise", "engaged", "aligned_ticks", "align_time",
         "previous_tilt", "v_ref_z", "going_up", "retreats", "max_tilt", "max_body_tilt", "done", "gust_start",
-        "gust_direction",
+        "gust_direction", "nonfinite",
     )  # fmt: skip
     """Per-episode arrays (first axis = episode), shrunk together when finished episodes are dropped."""
 
@@ -160,6 +162,7 @@ class EpisodeBatch:
         self.max_tilt = np.zeros(n)
         self.max_body_tilt = np.zeros(n)
         self.done = np.zeros(n, dtype=bool)
+        self.nonfinite = np.zeros(n, dtype=bool)
         self.controller = CascadedController(vehicle, Gains.from_config(vehicle_cfg), n, e.physics_dt)
         self.scene = BatchScene(self.physical, n, e.pad_half_size_m, e.pad_thickness_m, e.physics_dt)
         start = starts[[s.seed for s in specs]]
@@ -234,8 +237,9 @@ def simulate(
             position, rotation, pad.position, pad.rotation, vehicle, e.pad_half_size_m, e.pad_thickness_m
         )
         landed = touching.any(axis=1) & ~batch.done
-        timed_out = ~batch.done & ~landed & (step >= limit_steps)
-        finished = landed | timed_out
+        broken = batch.nonfinite & ~batch.done & ~landed
+        timed_out = ~batch.done & ~landed & ~broken & (step >= limit_steps)
+        finished = landed | timed_out | broken
         if finished.any():
             threshold = e.success_threshold
             touchdowns = iter(touchdown_metrics(np.flatnonzero(landed), body, pad, touching, vehicle, threshold))
@@ -243,7 +247,7 @@ def simulate(
             for i in np.flatnonzero(finished):
                 spec = specs[batch.ids[i]]
                 ok = bool(landed[i])
-                touchdown = next(touchdowns) if ok else NO_TOUCHDOWN
+                touchdown = next(touchdowns) if ok else NONFINITE if broken[i] else NO_TOUCHDOWN
                 rows.append(
                     {
                         "vehicle": spec.vehicle,
@@ -326,6 +330,9 @@ def _control_tick(
         mask = acting & (batch.strategy_of == k)
         if mask.any():
             v_ref[mask] = strategy.command(batch.local_rows(k, mask), obs[mask])
+    broken = acting & ~np.isfinite(v_ref)
+    batch.nonfinite |= broken
+    v_ref[broken] = 0.0
     up = v_ref > e.retreat_speed_mps
     batch.retreats += up & ~batch.going_up & acting & (h < e.retreat_height_m)
     batch.going_up = up

@@ -21,6 +21,12 @@ CHUNK = 128
 many other episodes share the call (BLAS kernels are chosen by shape)."""
 
 
+PROBE_ROWS = 16
+"""Observations in the load-time probe batch."""
+PROBE_STEPS = 8
+"""Control steps of the load-time probe (so that the recurrent state is exercised too)."""
+
+
 def find_policy(path: str | None, output_dir: str) -> Path:
     """The policy.pt to load: `path` (a file or a folder holding policy.pt or exported/policy.pt), or the newest
     exported policy under output_dir."""
@@ -135,4 +141,25 @@ def load_policy(path: str | None, output_dir: str) -> ExportedPolicy:
         ) from None
     if action.shape != (1,):
         raise CheckpointError(f"{file} returns actions of shape {tuple(action.shape)}", fix="export a [B, 1] action")
+    probe_finite(policy)
     return policy
+
+
+def probe_finite(policy: ExportedPolicy, steps: int = PROBE_STEPS) -> None:
+    """Run a probe batch of observations across the range a landing meets for a few steps; a NaN or inf action
+    means the exported network is broken, so it is refused before any episode flies it."""
+    rng = np.random.default_rng(0)
+    low, high = np.array([0.0, -1.0, 0.0, -2.0]), np.array([2.0, 1.0, 0.6, 2.0])
+    probe = ExportedPolicy(policy.module, policy.meta, policy.path)
+    probe.reset(PROBE_ROWS)
+    for step in range(steps):
+        obs = rng.uniform(low, high, size=(PROBE_ROWS, OBSERVATION_SIZE))
+        with np.errstate(invalid="ignore"):
+            actions = probe.act(obs)
+        if not np.isfinite(actions).all():
+            row = int(np.flatnonzero(~np.isfinite(actions))[0])
+            raise CheckpointError(
+                f"{policy.path} outputs a non-finite action ({actions[row]}) at probe step {step} for observation "
+                f"{np.round(obs[row], 3).tolist()}",
+                fix="re-export a policy from a checkpoint whose weights are finite (an earlier model_<iteration>.pt)",
+            )

@@ -28,7 +28,14 @@ def run(config: RootConfig, ctx: RunContext) -> None:
     vehicle_names = [v.name for v in vehicles]
     cells = summarise(rows, config)
     simulated = sum(r["time_to_touchdown"] if r["landed"] else config.eval.time_limit_s for r in rows)
+    broken = sum(r["contact"] == "nonfinite_command" for r in rows)
+    if broken:
+        ctx.console.print(
+            f"[bold red]{broken} episode(s) ended on a non-finite command[/] (contact=nonfinite_command in "
+            "episodes.csv, counted as failures; the other episodes of their batches are unaffected)"
+        )
     summary = {
+        "nonfinite_episodes": broken,
         "seeds": config.eval.seeds,
         "master_seed": config.seed,
         "vehicles": vehicle_names,
