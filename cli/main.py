@@ -68,10 +68,13 @@ def _interrupted(error: KeyboardInterrupt) -> str:
 
 def _compose(stage: str, overrides: list[str]):
     from wavelander.config import compose
+    from wavelander.runtime.preflight import preflight
     from wavelander.runtime.registry import stage_overrides
 
     full = stage_overrides(stage, overrides)
-    return compose(full), full
+    config = compose(full)
+    preflight(stage, config)
+    return config, full
 
 
 def _print_config(config) -> None:

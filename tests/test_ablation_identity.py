@@ -51,7 +51,7 @@ def test_a_fixed_override_past_the_label_still_changes_the_folders() -> None:
 
 def test_how_a_sweep_runs_is_not_part_of_its_identity() -> None:
     assert _slugs() == _slugs("ablation.launcher=joblib", "ablation.n_jobs=3", "ppo.torch_threads=1")
-    assert _plan()[1] == _plan("tracking.uri=sqlite:///x.db")[1]
+    assert _plan()[1] == _plan("tracking.uri=sqlite:///x.db", "ablation.launcher=joblib", "ablation.n_jobs=3")[1]
 
 
 def test_cell_folders_are_free_of_hydras_special_characters() -> None:

@@ -25,9 +25,10 @@ def _sweep(tmp_path: Path, *extra: str) -> tuple[int, str]:
     return result.exit_code, result.output
 
 
-def _train_runs(sweep: Path, slug_start: str) -> int:
+def _exported_at(sweep: Path, slug_start: str) -> int:
+    """When the cell's training run exported its policy (changes only if it trains again)."""
     cell = next(p for p in (sweep / "cells").iterdir() if p.name.startswith(slug_start))
-    return len(list((cell / "train").iterdir())) if (cell / "train").exists() else 0
+    return (cell / "train" / "seed-0" / "exported" / "policy.pt").stat().st_mtime_ns
 
 
 def test_sweep_runs_cells_in_parallel_survives_a_failed_cell_and_resumes(tmp_path: Path, monkeypatch) -> None:
@@ -56,14 +57,13 @@ def test_sweep_runs_cells_in_parallel_survives_a_failed_cell_and_resumes(tmp_pat
     )
     assert all(r.info.status == "FINISHED" for r in children if r.data.tags["stage"] == "evaluate")
 
+    exported = _exported_at(sweep, "ppo.activation-elu")
     code, output = _sweep(tmp_path)
     assert code == 1, output
     assert "finished before: skipped" in output
-    assert _train_runs(sweep, "ppo.activation-elu") == 1
 
     (next(p for p in (sweep / "cells").iterdir() if p.name.startswith("ppo.activation-elu")) / "result.json").unlink()
     code, output = _sweep(tmp_path)
     assert code == 1, output
-    assert "finished before: reused" in output
-    assert _train_runs(sweep, "ppo.activation-elu") == 1
+    assert _exported_at(sweep, "ppo.activation-elu") == exported
     assert [r["status"] for r in json.loads((sweep / "ablation.json").read_text())] == ["FINISHED", "FAILED"]

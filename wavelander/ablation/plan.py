@@ -30,6 +30,10 @@ HOW = (("ppo", "torch_threads"), ("eval", "threads"), ("eval", "batch_size"))
 """Nested keys left out of a cell's identity: they change how fast a cell runs, not its results."""
 
 
+SWEEP_PLACEMENT = ("output_dir", "tracking", "run_name", "ablation.launcher", "ablation.n_jobs", "ablation.max_cells")
+"""Override keys left out of the sweep folder's identity: where and how the sweep runs."""
+
+
 def eval_waves(config: RootConfig, sweep: Sweep) -> list[str]:
     """Waves each cell is evaluated on: ablation.waves, else the wave the command gave, else 30/40/60 deg."""
     given_wave = next((o.split("=", 1)[1] for o in sweep.fixed if o.startswith("wave=")), None)
@@ -103,7 +107,7 @@ def build_plan(config: RootConfig, sweep: Sweep) -> dict[str, Any]:
 def sweep_dir(config: RootConfig, sweep: Sweep) -> Path:
     """The sweep's folder: a readable label and a hash of every override that is not placement, so that the same
     command gives the same folder (which is what makes a re-run resume) and any other command another."""
-    identity_overrides = [o for o in sweep.fixed if not o.startswith(("output_dir", "tracking", "run_name"))]
+    identity_overrides = [o for o in sweep.fixed if not o.startswith(SWEEP_PLACEMENT)]
     swept = [
         "=".join([key, "+".join(sorted({c.overrides[i].split("=", 1)[1] for c in sweep.cells}))])
         for i, key in enumerate(sweep.swept_keys)

@@ -53,7 +53,7 @@ def _parse(arguments: list[str]):
                         fix="use a comma list, range(), choice() or glob()",
                     )
             return parsed, BasicSweeper.split_arguments(parsed, None)[0]
-    except HydraException as error:
+    except (HydraException, ValueError) as error:  # range(a, b, 0) is Python's ValueError
         raise ConfigError(f"cannot parse sweep: {str(error).splitlines()[0]}", fix="use Hydra's sweep syntax") from None
     finally:
         GlobalHydra.instance().clear()

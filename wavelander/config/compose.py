@@ -78,8 +78,21 @@ def quote_value(value: object) -> str:
     return "'" + re.sub(r"(\\+)$", lambda m: m.group(1) * 2, text) + "'"
 
 
+def _refuse_group_lists(overrides: list[str]) -> None:
+    """A list for a preset group (wave=[30deg,40deg]) makes Hydra merge the presets into one, the last winning."""
+    for item in overrides:
+        key, _, value = item.lstrip("+~").partition("=")
+        if key in GROUPS and value.strip().startswith("["):
+            plural = {"wave": "eval.waves", "vehicle": "eval.vehicles"}.get(key)
+            raise ConfigError(
+                f"{item} selects several {key} presets, which would be merged into one (the last wins)",
+                fix=f"give one {key} preset" + (f", or list several with {plural}={value}" if plural else ""),
+            )
+
+
 def compose_dict(overrides: list[str]) -> DictConfig:
     """Compose conf/config.yaml with the overrides into a typed DictConfig (no range checks yet)."""
+    _refuse_group_lists(list(overrides))
     register_schemas()
     GlobalHydra.instance().clear()
     try:
@@ -100,6 +113,11 @@ def compose_dict(overrides: list[str]) -> DictConfig:
         raise ConfigError(str(error).splitlines()[0], fix="check your overrides") from None
     except OmegaConfBaseException as error:
         raise _omegaconf_error(error) from None
+    except (ValueError, TypeError) as error:  # Hydra raises these for overrides such as '=5'
+        raise ConfigError(
+            f"cannot use the overrides {' '.join(overrides)}: {str(error).splitlines()[0]}",
+            fix="write overrides as key=value, with a config key before '='",
+        ) from None
     finally:
         GlobalHydra.instance().clear()
 

@@ -67,3 +67,13 @@ class PPOConfig:
     """torch intra-op threads on the CPU (0 = torch's default)."""
     torch_compile_mode: str | None = None
     """torch.compile mode of actor and critic handed to rsl-rl ('default' or None for eager)."""
+
+    def check(self) -> tuple[list[str], str] | None:
+        """The recurrent PPO splits the environments into mini-batches: there cannot be more than environments."""
+        if self.num_mini_batches > self.num_envs:
+            return (
+                ["num_mini_batches", "num_envs"],
+                f"{self.num_mini_batches} mini-batches of {self.num_envs} environments would leave some empty "
+                "(the recurrent PPO splits environments into mini-batches)",
+            )
+        return None

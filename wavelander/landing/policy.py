@@ -109,10 +109,19 @@ def load_policy(path: str | None, output_dir: str) -> ExportedPolicy:
         meta = json.loads(meta_file.read_text())
     except (json.JSONDecodeError, UnicodeDecodeError) as error:
         raise CheckpointError(f"{meta_file} is not valid JSON ({error.msg})", fix="re-export the policy") from None
+    if not isinstance(meta, dict):
+        raise CheckpointError(f"{meta_file} is not a JSON object", fix="re-export the policy")
     required = ("action_clip", "control_dt", "rnn_num_layers", "rnn_hidden_dim", "obs_size")
     missing = [k for k in required if k not in meta]
     if missing:
         raise CheckpointError(f"{meta_file} lacks {', '.join(missing)}", fix="re-export the policy")
+    for key in required:
+        try:
+            int(meta[key]) if key in ("rnn_num_layers", "rnn_hidden_dim", "obs_size") else float(meta[key])
+        except (TypeError, ValueError):
+            raise CheckpointError(
+                f"{meta_file}: {key}={meta[key]!r} is not a number", fix="re-export the policy"
+            ) from None
     if int(meta["obs_size"]) != OBSERVATION_SIZE or list(meta.get("observation", OBSERVATION_NAMES)) != list(
         OBSERVATION_NAMES
     ):

@@ -21,6 +21,8 @@ from wavelander.errors import ConfigError
 
 HEAVE_TO_M = {"m": 1.0, "cm": 0.01, "mm": 0.001}
 """Heave unit -> metres."""
+MAX_MAGNITUDE = (50.0, np.pi / 2, np.pi / 2)
+"""Largest |heave| (m), |roll| and |pitch| (rad) a record may hold: beyond them it is a unit or column mistake."""
 
 
 @dataclass(frozen=True)
@@ -44,8 +46,14 @@ def load_record(cfg: ReplayConfig) -> Record:
     path = Path(cfg.path)
     if not path.is_file():
         raise ConfigError(f"wave.replay.path: no file {path}", fix="point wave.replay.path at an existing CSV file")
-    with path.open(newline="") as handle:
-        rows = list(csv.reader(handle))
+    try:
+        with path.open(newline="") as handle:
+            rows = list(csv.reader(handle))
+    except (UnicodeDecodeError, csv.Error) as error:
+        raise ConfigError(
+            f"wave.replay.path: {path.name} is not a text CSV file ({type(error).__name__})",
+            fix="give a CSV with one header row, then numbers only",
+        ) from None
     header = [name.strip() for name in rows[0]] if rows else []
     axes = (cfg.heave_column, cfg.roll_column, cfg.pitch_column)
     if not any(name in header for name in axes):
@@ -65,8 +73,14 @@ def load_record(cfg: ReplayConfig) -> Record:
         raise ConfigError(
             f"{path.name} has a non-numeric or ragged row", fix="give one header row, then numbers only"
         ) from None
-    if len(data) < 2 or not np.isfinite(data).all():
-        raise ConfigError(f"{path.name} has fewer than two finite rows", fix="give a longer, complete record")
+    if not np.isfinite(data).all():
+        row, column = np.argwhere(~np.isfinite(data))[0]
+        raise ConfigError(
+            f"{path.name} row {row + 2} has a non-finite {header[column]} ({data[row, column]})",
+            fix="fill or drop the rows with nan or inf values",
+        )
+    if len(data) < 2:
+        raise ConfigError(f"{path.name} has fewer than two rows", fix="give a longer record")
     if has_time:
         time = data[:, header.index(cfg.time_column)]
         if np.any(np.diff(time) <= 0):
@@ -78,6 +92,14 @@ def load_record(cfg: ReplayConfig) -> Record:
     for k, name in enumerate(axes):
         if name in header:
             pose[:, k] = data[:, header.index(name)] * units[k]
+    for k, (name, limit) in enumerate(zip(axes, MAX_MAGNITUDE, strict=True)):
+        worst = float(np.abs(pose[:, k]).max())
+        if worst > limit:
+            raise ConfigError(
+                f"{path.name}: |{name}| reaches {worst:.3g} {'m' if k == 0 else 'rad'} after unit conversion, more "
+                f"than a deck can move ({limit:.3g})",
+                fix="check wave.replay.heave_unit / angle_unit and the column names",
+            )
     return Record(time=time - time[0], pose=pose - pose.mean(axis=0))
 
 

@@ -189,13 +189,20 @@ def run_context(
     seed_everything(config.seed)
     label = safe_name(config.run_name) if config.run_name else run_label(stage, list(overrides))
     output_dir = Path(config.output_dir)
-    if run_dir is None:
-        run_dir = _new_run_dir(output_dir / stage, label)
-    run_dir.mkdir(parents=True, exist_ok=True)
+    try:
+        if run_dir is None:
+            run_dir = _new_run_dir(output_dir / stage, label)
+        run_dir.mkdir(parents=True, exist_ok=True)
+        atomic.write_text(run_dir / "overrides.txt", "\n".join(overrides) + ("\n" if overrides else ""))
+    except OSError as error:
+        raise ConfigError(
+            f"cannot write a run folder under output_dir={output_dir} ({error.strerror or type(error).__name__}: "
+            f"{error.filename or output_dir})",
+            fix="set output_dir to a folder you can write (it must not be a file)",
+        ) from None
 
     structured = OmegaConf.structured(config)
     atomic.write_text(run_dir / "config.yaml", OmegaConf.to_yaml(structured))
-    atomic.write_text(run_dir / "overrides.txt", "\n".join(overrides) + ("\n" if overrides else ""))
     origin = provenance(argv)
     atomic.write_json(run_dir / "provenance.json", origin)
 

@@ -45,8 +45,8 @@ def load_checkpoint(path: str | Path, map_location: str = "cpu") -> dict[str, An
             f"checkpoint {path} cannot be read ({type(error).__name__}); it is corrupt or not a wavelander checkpoint",
             fix="use another checkpoint of the run, e.g. an earlier model_<iteration>.pt",
         ) from None
-    missing = [key for key in ("actor_state_dict", "critic_state_dict", "iter", "infos") if key not in payload]
-    if not isinstance(payload, dict) or missing:
+    required = ("actor_state_dict", "critic_state_dict", "iter", "infos")
+    if not isinstance(payload, dict) or any(key not in payload for key in required):
         raise CheckpointError(f"{path} is not a wavelander training checkpoint", fix="give a file written by train")
     return payload
 
