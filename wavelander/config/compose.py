@@ -90,9 +90,26 @@ def _refuse_group_lists(overrides: list[str]) -> None:
             )
 
 
+PATH_KEYS = ("resume", "eval.policy", "deploy.policy", "export.source", "wave.replay.path", "output_dir")
+"""Keys whose values are paths: an unquoted value is quoted, so that a folder name with '=' (as older run
+folders have) or another Hydra special character is taken as it is."""
+
+
+def quote_paths(overrides: list[str]) -> list[str]:
+    """The overrides with every unquoted path value (not null) quoted for Hydra."""
+    quoted = []
+    for item in overrides:
+        key, sign, value = item.partition("=")
+        if sign and key in PATH_KEYS and value and value[0] not in "'\"" and value not in ("null", "None"):
+            item = f"{key}={quote_value(value)}"
+        quoted.append(item)
+    return quoted
+
+
 def compose_dict(overrides: list[str]) -> DictConfig:
     """Compose conf/config.yaml with the overrides into a typed DictConfig (no range checks yet)."""
     _refuse_group_lists(list(overrides))
+    overrides = quote_paths(list(overrides))
     register_schemas()
     GlobalHydra.instance().clear()
     try:

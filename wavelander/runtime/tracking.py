@@ -214,7 +214,10 @@ def _describe(method: str, args: tuple, kwargs: dict) -> dict[str, Any]:
     entry: dict[str, Any] = {"call": method, "args": [str(a) for a in args]}
     for name in ("metrics", "params", "tags"):
         if name in kwargs:
-            entry[name] = [json.loads(json.dumps(dict(item), default=str)) for item in kwargs[name]]
+            entry[name] = [
+                {k: v for k, v in json.loads(json.dumps(dict(item), default=str)).items() if v is not None}
+                for item in kwargs[name]
+            ]
     if "status" in kwargs:
         entry["status"] = kwargs["status"]
     return entry
