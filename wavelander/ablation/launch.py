@@ -51,6 +51,7 @@ def describe(config: RootConfig, sweep: Sweep, plan: dict) -> None:
 
 
 def launch(config: RootConfig, ctx: RunContext, indices: list[int]) -> None:
+    """Run the cells `indices` through the Hydra app with the configured launcher, in a child process."""
     settings = config.ablation
     command = [
         sys.executable,

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from wavelander.config.fields import bounded
 
@@ -63,8 +63,13 @@ class PPOConfig:
     """Iterations between deterministic validation rounds."""
     validation_episodes: int = bounded(256, ge=1)
     """Seeded validation episodes per round."""
+    validation_waves: list[str] = field(default_factory=lambda: ["30deg", "40deg", "60deg"])
+    """Wave presets also flown in every validation round (the paper's bounds), next to the wait-for-calm rule and
+    constant descent on the same seeds, so that a run shows when it passes them; [] flies none."""
     torch_threads: int = bounded(0, ge=0)
     """torch intra-op threads on the CPU (0 = torch's default)."""
+    mixed_precision: bool = False
+    """bfloat16 autocast of the PPO update (rsl-rl's use_mixed_precision); on a CPU its GRU is slower than float32."""
     torch_compile_mode: str | None = None
     """torch.compile mode of actor and critic handed to rsl-rl ('default' or None for eager)."""
 

@@ -64,8 +64,8 @@ def mat_to_quat(m: np.ndarray) -> np.ndarray:
     else:
         s = 2.0 * np.sqrt(1.0 + m[2, 2] - m[0, 0] - m[1, 1])
         q = [(m[1, 0] - m[0, 1]) / s, (m[0, 2] + m[2, 0]) / s, (m[1, 2] + m[2, 1]) / s, s / 4]
-    q = np.array(q)
-    return q if q[0] >= 0 else -q
+    quat = np.array(q)
+    return quat if quat[0] >= 0 else -quat
 
 
 def euler_to_mat(roll: float, pitch: float, yaw: float) -> np.ndarray:
@@ -106,3 +106,13 @@ def attitude_to_quat_enu(roll: float, pitch: float, yaw: float) -> np.ndarray:
 def quat_enu_to_attitude(q: np.ndarray) -> tuple[float, float, float]:
     """MAVLink ATTITUDE angles (roll, pitch, yaw of the FRD body in NED) of an FLU-in-ENU quaternion."""
     return mat_to_euler(rotation_enu_flu_to_ned_frd(quat_to_mat(q)))
+
+
+def small_rotation(axis_angle: np.ndarray) -> np.ndarray:
+    """Rotation matrix of an axis-angle vector (Rodrigues), for orientation noise."""
+    angle = float(np.linalg.norm(axis_angle))
+    if angle < 1e-12:
+        return np.eye(3)
+    k = axis_angle / angle
+    skew = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + np.sin(angle) * skew + (1 - np.cos(angle)) * skew @ skew

@@ -20,34 +20,29 @@ import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from functools import partial
 from typing import Any
 
 import numpy as np
 
-from wavelander import atomic
-from wavelander.config import RootConfig
 from wavelander.config.deploy import MavlinkSimConfig
 from wavelander.deploy import telemetry_messages as tm
 from wavelander.deploy.autopilot_faces import (
     FORCE_ARM_DISARM,
     PX4_OFFBOARD_LOSS_S,
     PX4_OFFBOARD_STREAM_S,
-    VELOCITY_CONTROL_MASK,
     face,
     mavlink,
 )
 from wavelander.deploy.frames import (
     enu_to_ned,
     flu_to_frd,
-    mat_to_quat,
     ned_to_enu,
-    quat_enu_to_attitude,
     rotation_enu_flu_to_ned_frd,
+    small_rotation,
 )
 from wavelander.deploy.loop import true_tag
 from wavelander.deploy.mavlink import encode_landing_target, open_connection
-from wavelander.deploy.plant import CascadePlant, Plant
+from wavelander.deploy.plant import Plant
 
 M = mavlink
 REQUESTS = {
@@ -109,7 +104,8 @@ class MavlinkEndpoint:
         self.rng = np.random.default_rng(seed)
         self.conn = open_connection(cfg.connect, system=1, component=M.MAV_COMP_ID_AUTOPILOT1)
         self.face = face(cfg.autopilot)
-        self.origin = tuple(float(c) for c in cfg.origin)
+        lat, lon, alt = (float(c) for c in cfg.origin)
+        self.origin = (lat, lon, alt)
         self.armed = cfg.start_armed
         self.custom_mode = self.face.initial_mode
         self.setpoint = np.zeros(3)
@@ -246,7 +242,7 @@ class MavlinkEndpoint:
         command = msg.command
         param1, param2, param3 = (_number(getattr(msg, f"param{i}")) for i in (1, 2, 3))
         if command == M.MAV_CMD_DO_SET_MODE:
-            return self._set_mode(param1, self.face.mode_from_command(param2, param3), t)
+            return self._set_mode(int(param1), self.face.mode_from_command(param2, param3), t)
         if command == M.MAV_CMD_NAV_LAND:
             self.custom_mode = self.face.land_mode
             return M.MAV_RESULT_ACCEPTED
@@ -254,7 +250,7 @@ class MavlinkEndpoint:
             return self._arm_disarm(param1, param2, t)
         if command in REQUESTS:
             wanted = REQUESTS[command] or round(param1)
-            message = self._message(wanted, self._now) if wanted in self.period else None
+            message = tm.vehicle_message(self, wanted, self._now) if wanted in self.period else None
             if message is None:
                 return M.MAV_RESULT_UNSUPPORTED
             self._later(self._now, "out", message)
@@ -329,67 +325,22 @@ class MavlinkEndpoint:
         if self.armed and landed_s is not None and landed_s >= self.face.auto_disarm_s(self.custom_mode):
             self._disarm(t, "autopilot")
 
-    def _state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Position, velocity (NED), FRD-in-NED rotation and FRD rates; at rest once landed."""
         position, velocity, rotation, omega = self.plant.vehicle()
         if self.plant.touchdown is not None:
             velocity, omega = np.zeros(3), np.zeros(3)
         return enu_to_ned(position), enu_to_ned(velocity), rotation, flu_to_frd(omega)
 
-    def _message(self, msg_id: int, now: float) -> Any:
-        """One message of the given id describing the vehicle now (None: nothing to say, e.g. no tag seen)."""
-        mav, boot_ms, usec = self.conn.mav, int(now * 1000), int(now * 1e6)
-        p, v, rotation, rates = self._state()
-        landed = self.plant.touchdown is not None
-        if msg_id == M.MAVLINK_MSG_ID_HEARTBEAT:
-            base = M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | (M.MAV_MODE_FLAG_SAFETY_ARMED if self.armed else 0)
-            state = M.MAV_STATE_ACTIVE if self.armed else M.MAV_STATE_STANDBY
-            return mav.heartbeat_encode(M.MAV_TYPE_QUADROTOR, self.face.autopilot, base, self.custom_mode, state)
-        if msg_id == M.MAVLINK_MSG_ID_SYS_STATUS:
-            return tm.sys_status(mav)
-        if msg_id == M.MAVLINK_MSG_ID_EXTENDED_SYS_STATE:
-            state = M.MAV_LANDED_STATE_ON_GROUND if landed else M.MAV_LANDED_STATE_IN_AIR
-            return mav.extended_sys_state_encode(M.MAV_VTOL_STATE_UNDEFINED, state)
-        if msg_id == M.MAVLINK_MSG_ID_BATTERY_STATUS:
-            return tm.battery_status(mav)
-        if msg_id == M.MAVLINK_MSG_ID_LOCAL_POSITION_NED:
-            return mav.local_position_ned_encode(boot_ms, *map(float, p), *map(float, v))
-        r_ned_frd = rotation_enu_flu_to_ned_frd(rotation)
-        yaw = float(np.arctan2(r_ned_frd[1, 0], r_ned_frd[0, 0]))
-        if msg_id == M.MAVLINK_MSG_ID_GLOBAL_POSITION_INT:
-            return tm.global_position_int(mav, boot_ms, self.origin, p, v, yaw)
-        if msg_id == M.MAVLINK_MSG_ID_GPS_RAW_INT:
-            return tm.gps_raw_int(mav, usec, self.origin, p, v)
-        if msg_id == M.MAVLINK_MSG_ID_HOME_POSITION:
-            return tm.home_position(mav, self.origin, usec)
-        if msg_id == M.MAVLINK_MSG_ID_ATTITUDE:
-            roll, pitch, yaw = quat_enu_to_attitude(mat_to_quat(rotation))
-            return mav.attitude_encode(boot_ms, roll, pitch, yaw, *map(float, rates))
-        if msg_id == M.MAVLINK_MSG_ID_ATTITUDE_QUATERNION:
-            return tm.attitude_quaternion(mav, boot_ms, r_ned_frd, rates)
-        if msg_id == M.MAVLINK_MSG_ID_AUTOPILOT_VERSION:
-            return tm.autopilot_version(mav, self.face)
-        if msg_id == M.MAVLINK_MSG_ID_POSITION_TARGET_LOCAL_NED:
-            if not self.offboard():
-                return None
-            target = self.setpoint if self.clock(now) - self.setpoint_time <= self.cfg.setpoint_timeout_s else 0 * p
-            return mav.position_target_local_ned_encode(
-                boot_ms, M.MAV_FRAME_LOCAL_NED, VELOCITY_CONTROL_MASK, 0, 0, 0, *map(float, target), 0, 0, 0, 0, 0
-            )
-        if msg_id == M.MAVLINK_MSG_ID_LANDING_TARGET:
-            dropout = self.cfg.tag_dropout_after_s
-            return self._landing_target() if dropout is None or self.clock(now) < dropout else None
-        return None
-
     def _publish(self, now: float) -> None:
         for msg_id, period in self.period.items():
             if period is not None and now >= self._due[msg_id]:
                 self._due[msg_id] = now + period
-                message = self._message(msg_id, now)
+                message = tm.vehicle_message(self, msg_id, now)
                 if message is not None:
                     self._later(now, "out", message)
 
-    def _landing_target(self) -> Any:
+    def landing_target(self) -> Any:
         """The pad seen from the body (FRD), as a camera process running the tag estimator would report it
         (None when the tag is not seen)."""
         seen = self.measure(self.plant)
@@ -397,7 +348,7 @@ class MavlinkEndpoint:
             return None
         r_body_pad, p_body = seen
         p_body = p_body + self.rng.normal(0.0, self.cfg.tag_noise_m, 3)
-        r_body_pad = r_body_pad @ _small_rotation(self.rng.normal(0.0, self.cfg.tag_noise_rad, 3))
+        r_body_pad = r_body_pad @ small_rotation(self.rng.normal(0.0, self.cfg.tag_noise_rad, 3))
         return encode_landing_target(self.conn.mav, int(self.plant.time * 1e6), r_body_pad, p_body)
 
     def serve(self, stop: threading.Event | None = None, linger_s: float = 1.0) -> EndpointReport:
@@ -427,8 +378,9 @@ class MavlinkEndpoint:
             self._publish(now)
             time.sleep(0.0005)
         self.report.touchdown = self.plant.touchdown
-        if isinstance(self.measure, RenderedTag):
-            self.measure.close()
+        close = getattr(self.measure, "close", None)
+        if close is not None:
+            close()
         self.conn.close()
         return self.report
 
@@ -436,125 +388,3 @@ class MavlinkEndpoint:
 def _number(value: float) -> float:
     """A command parameter, NaN (MAVSDK's "unused") read as 0."""
     return 0.0 if np.isnan(value) else float(value)
-
-
-def _small_rotation(axis_angle: np.ndarray) -> np.ndarray:
-    """Rotation matrix of an axis-angle vector (Rodrigues), for orientation noise."""
-    angle = float(np.linalg.norm(axis_angle))
-    if angle < 1e-12:
-        return np.eye(3)
-    k = axis_angle / angle
-    skew = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
-    return np.eye(3) + np.sin(angle) * skew + (1 - np.cos(angle)) * skew @ skew
-
-
-class RenderedTag:
-    """Tag measurements from the detector on the rendered onboard frame. Its GL context belongs to the thread
-    that built it: build, call and close it in the rendering thread."""
-
-    def __init__(self, config: RootConfig) -> None:
-        from wavelander.deploy.perception import TagDetector, extrinsics
-        from wavelander.deploy.render import RenderScene
-
-        self.scene = RenderScene(config)
-        self.detector = TagDetector(config.deploy.tags, self.scene.intrinsics, extrinsics(config.deploy))
-
-    def __call__(self, plant: Plant) -> Any:
-        position, _, rotation, _ = plant.vehicle()
-        self.scene.show(position, rotation, *plant.pad())
-        return self.detector.measure(self.scene.onboard_gray())
-
-    def close(self) -> None:
-        self.scene.close()
-
-
-def build_endpoint(config: RootConfig) -> MavlinkEndpoint:
-    """The endpoint of a composed config: the composed vehicle and wave, the episode of deploy.sim.wave_seed, and
-    the tag from the simulator's state or (deploy.sim.perception=apriltag) from rendered onboard frames."""
-    sim = config.deploy.sim
-    plant = CascadePlant(config, sim.init_height_m, tuple(sim.init_offset_m), sim.wave_seed, sim.duration_s)
-    perception = partial(RenderedTag, config) if sim.perception == "apriltag" else None
-    return MavlinkEndpoint(plant, sim, plant.model.gear_point, seed=config.seed, perception=perception)
-
-
-def write_report(report: EndpointReport, ctx: Any) -> dict:
-    """endpoint.json in the run folder; touchdown metrics and counts to MLflow."""
-    summary = {
-        "touchdown": report.touchdown,
-        "setpoints_accepted": report.setpoints_accepted,
-        "setpoints_rejected": report.setpoints_rejected,
-        "setpoints_ignored": report.setpoints_ignored,
-        "descent_setpoints": report.descent_setpoints,
-        "hold_steps": report.holds,
-        "problems": report.problems,
-        "client_at": report.client_at,
-        "disarmed_by": report.disarmed_by,
-        "commands": report.commands,
-        "track": report.track,
-    }
-    path = ctx.run_dir / "endpoint.json"
-    atomic.write_json(path, summary)
-    metrics = {k: float(v) for k, v in summary.items() if isinstance(v, int)}
-    if report.touchdown is not None:
-        metrics.update({f"td_{k}": float(v) for k, v in report.touchdown.items() if not isinstance(v, str)})
-    ctx.log_metrics(metrics)
-    ctx.log_artifact(path)
-    return summary
-
-
-def sim_mavlink(
-    config: RootConfig,
-    ctx: Any,
-    with_node: bool = False,
-    connect: str | None = None,
-    autopilot: str | None = None,
-    latency_s: float | None = None,
-    loss: float | None = None,
-    perception: str | None = None,
-) -> None:
-    """Stage `sim-mavlink`: serve our MuJoCo vehicle over MAVLink; each option given (not None) overrides the
-    field of config.deploy.sim of the same name. with_node also runs `fly` against it in this process, over
-    loopback UDP (the node's deploy.connect must be the udpin side of deploy.sim.connect)."""
-    options = {
-        "connect": connect,
-        "autopilot": autopilot,
-        "latency_s": latency_s,
-        "loss": loss,
-        "perception": perception,
-    }
-    for key, value in options.items():
-        if value is not None:
-            setattr(config.deploy.sim, key, value)
-    endpoint = build_endpoint(config)
-    ctx.console.print(
-        f"MAVLink-in-the-loop against wavelander's own {config.vehicle.name} model (not ArduPilot/PX4 SITL), "
-        f"posing as {config.deploy.sim.autopilot} on {config.deploy.sim.connect}"
-    )
-    if with_node:
-        from wavelander.deploy.node import build_node, write_flight
-
-        holder: dict[str, EndpointReport] = {}
-        stop = threading.Event()
-        thread = threading.Thread(target=lambda: holder.update(report=endpoint.serve(stop)), daemon=True)
-        thread.start()
-        node = build_node(config, ctx.console.print)
-        try:
-            write_flight(node.fly(), ctx)
-        finally:
-            node.link.close()
-            thread.join(timeout=2.0 if endpoint.plant.touchdown else 0.0)  # it lingers 1 s after the disarm
-            stop.set()
-            thread.join(timeout=5.0)
-        report = holder["report"]
-    else:
-        report = endpoint.serve()
-    summary = write_report(report, ctx)
-    td = summary["touchdown"]
-    if td is None:
-        ctx.console.print("no touchdown")
-    else:
-        ctx.console.print(
-            f"touchdown after {td['time_to_touchdown']:.2f} s: theta_td {td['theta_td']:.3f} rad "
-            f"({'success' if td['success'] else 'failure'}), impact {td['impact_speed']:.2f} m/s, "
-            f"lateral offset {td['lateral_offset'] * 100:.1f} cm"
-        )

@@ -10,14 +10,15 @@ control rate, cascaded controller, one mj_step for the whole batch.
 from __future__ import annotations
 
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from wavelander.config import RootConfig
 from wavelander.config.vehicle import VehicleConfig
-from wavelander.control.cascade import CascadedController, Gains
+from wavelander.control.cascade import CascadedController, Gains, max_collective_thrust
+from wavelander.errors import ConfigError
 from wavelander.evaluation.disturbances import (
     ObservationChannel,
     disturbance_rng,
@@ -55,6 +56,7 @@ EPISODE_FIELDS = (
     "max_pad_tilt",
     "max_body_tilt",
     "retreats",
+    "command_change",
 )
 """Columns of episodes.csv, in order."""
 
@@ -92,8 +94,22 @@ class Trace:
     )
 
     def add(self, **values: float) -> None:
+        """Append one value per column."""
         for key, value in values.items():
             self.columns[key].append(float(value))
+
+
+def check_can_hover(vehicle: Vehicle, vehicle_cfg: VehicleConfig, mass_scale: float, gravity: float = 9.81) -> None:
+    """A vehicle whose actuators cannot lift its true weight with a margin (vehicle.min_thrust_to_weight) could
+    only sink or sit out the episode: refuse it before any episode flies."""
+    ratio = max_collective_thrust(vehicle) / (vehicle.mass * mass_scale * gravity)
+    if ratio < vehicle_cfg.min_thrust_to_weight:
+        heaviest = max_collective_thrust(vehicle) / (vehicle.mass * gravity * vehicle_cfg.min_thrust_to_weight)
+        raise ConfigError(
+            f"vehicle {vehicle.name} cannot hover at eval.disturbance.mass_scale={mass_scale:g}: its thrust-to-weight "
+            f"ratio is {ratio:.2f}, below vehicle.min_thrust_to_weight={vehicle_cfg.min_thrust_to_weight:g}",
+            fix=f"use eval.disturbance.mass_scale <= {heaviest:.2f} for {vehicle.name}, or a vehicle with more thrust",
+        )
 
 
 def observation_noise(config: RootConfig, seed: int, steps: int) -> np.ndarray:
@@ -110,8 +126,8 @@ class EpisodeBatch:
 
     PER_EPISODE = (
         "ids", "pose", "rate", "pad_velocity", "strategy_of", "noise", "engaged", "aligned_ticks", "align_time",
-        "previous_tilt", "v_ref_z", "going_up", "retreats", "max_tilt", "max_body_tilt", "done", "gust_start",
-        "gust_direction", "nonfinite",
+        "previous_tilt", "v_ref_z", "going_up", "retreats", "change_sum", "acting_ticks", "max_tilt", "max_body_tilt",
+        "done", "gust_start", "gust_direction", "nonfinite",
     )  # fmt: skip
     """Per-episode arrays (first axis = episode), shrunk together when finished episodes are dropped."""
 
@@ -123,7 +139,7 @@ class EpisodeBatch:
         vehicle_cfg: VehicleConfig,
         tracks: dict[str, WaveTrajectory],
         starts: np.ndarray,
-        shared: dict[str, object],
+        shared: Mapping[str, object],
         pad_velocity: np.ndarray | None = None,
     ) -> None:
         e = config.eval
@@ -151,6 +167,7 @@ class EpisodeBatch:
         self.channel = ObservationChannel(latency_ticks(e.disturbance, config.control_dt), draws)
         self.gust_start = np.array([d.gust_start for d in draws])
         self.gust_direction = np.array([d.gust_direction for d in draws])
+        check_can_hover(vehicle, vehicle_cfg, e.disturbance.mass_scale)
         self.physical = scaled_vehicle(vehicle, e.disturbance.mass_scale)
         self.engaged = np.zeros(n, dtype=bool)
         self.aligned_ticks = np.zeros(n, dtype=int)
@@ -159,6 +176,8 @@ class EpisodeBatch:
         self.v_ref_z = np.zeros(n)
         self.going_up = np.zeros(n, dtype=bool)
         self.retreats = np.zeros(n, dtype=int)
+        self.change_sum = np.zeros(n)
+        self.acting_ticks = np.zeros(n, dtype=int)
         self.max_tilt = np.zeros(n)
         self.max_body_tilt = np.zeros(n)
         self.done = np.zeros(n, dtype=bool)
@@ -199,7 +218,7 @@ def simulate(
     vehicle_cfg: VehicleConfig,
     tracks: dict[str, WaveTrajectory],
     starts: np.ndarray,
-    shared: dict[str, object],
+    shared: Mapping[str, object],
     on_finish: Callable[[list[dict]], None],
     traces: dict[int, Trace] | None = None,
     stop: threading.Event | None = None,
@@ -261,6 +280,7 @@ def simulate(
                         "max_pad_tilt": float(batch.max_tilt[i]),
                         "max_body_tilt": float(batch.max_body_tilt[i]),
                         "retreats": int(batch.retreats[i]),
+                        "command_change": float(batch.change_sum[i] / max(batch.acting_ticks[i] - 1, 1)),
                     }
                 )
                 trace = traces.get(int(batch.ids[i]))
@@ -336,4 +356,7 @@ def _control_tick(
     up = v_ref > e.retreat_speed_mps
     batch.retreats += up & ~batch.going_up & acting & (h < e.retreat_height_m)
     batch.going_up = up
+    following = acting & (batch.acting_ticks > 0)
+    batch.change_sum += np.where(following, np.abs(v_ref - batch.v_ref_z), 0.0)
+    batch.acting_ticks += acting
     batch.v_ref_z = v_ref

@@ -108,7 +108,8 @@ def load_policy(path: str | None, output_dir: str) -> ExportedPolicy:
     try:
         meta = json.loads(meta_file.read_text())
     except (json.JSONDecodeError, UnicodeDecodeError) as error:
-        raise CheckpointError(f"{meta_file} is not valid JSON ({error.msg})", fix="re-export the policy") from None
+        reason = error.msg if isinstance(error, json.JSONDecodeError) else error.reason
+        raise CheckpointError(f"{meta_file} is not valid JSON ({reason})", fix="re-export the policy") from None
     if not isinstance(meta, dict):
         raise CheckpointError(f"{meta_file} is not a JSON object", fix="re-export the policy")
     required = ("action_clip", "control_dt", "rnn_num_layers", "rnn_hidden_dim", "obs_size")

@@ -18,7 +18,7 @@ from wavelander.deploy.commander import build_commander
 from wavelander.deploy.compare import FIELDS, summarise
 from wavelander.deploy.loop import fly_in_process, true_tag
 from wavelander.deploy.plant import CascadePlant
-from wavelander.deploy.sim_endpoint import RenderedTag
+from wavelander.deploy.sim_session import RenderedTag
 from wavelander.landing.episode import initial_conditions
 from wavelander.runtime.run_context import RunContext
 

@@ -34,6 +34,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
             f"[bold red]{broken} episode(s) ended on a non-finite command[/] (contact=nonfinite_command in "
             "episodes.csv, counted as failures; the other episodes of their batches are unaffected)"
         )
+    speed = simulated / wall if wall > 0 else None
     summary = {
         "nonfinite_episodes": broken,
         "seeds": config.eval.seeds,
@@ -46,7 +47,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
         "episodes": len(rows),
         "wall_s": wall,
         "simulated_s": simulated,
-        "sim_s_per_wall_s": simulated / wall if wall > 0 else None,
+        "sim_s_per_wall_s": speed,
         "cells": cells,
     }
     atomic.write_json(out / "summary.json", summary)
@@ -61,7 +62,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
         )
     ctx.console.print(f"[bold]eval[/] {len(rows)} episodes in {wall:.1f} s ({simulated / max(wall, 1e-9):.0f} sim-s/s)")
     ctx.console.print((out / "table.md").read_text())
-    metrics = {"wall_s": wall, "sim_s_per_wall_s": summary["sim_s_per_wall_s"] or 0.0}
+    metrics: dict[str, float] = {"wall_s": wall, "sim_s_per_wall_s": speed or 0.0}
     for cell in cells:
         prefix = f"{cell['vehicle']}.{cell['wave']}.{cell['strategy']}"
         metrics[f"{prefix}.success_rate"] = cell["success_rate"]

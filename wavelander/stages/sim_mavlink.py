@@ -6,7 +6,7 @@ MAVLink-in-the-loop against wavelander's own model, not ArduPilot or PX4 SITL.
 from __future__ import annotations
 
 from wavelander.config import RootConfig
-from wavelander.deploy.sim_endpoint import sim_mavlink
+from wavelander.deploy.sim_session import sim_mavlink
 from wavelander.runtime.run_context import RunContext
 
 

@@ -14,7 +14,7 @@ from wavelander.runtime.run_context import RunContext
 from wavelander.training import writer
 from wavelander.training.checkpoint import BEST, CHECKPOINT_DIR, load_checkpoint, resolve_checkpoint
 from wavelander.training.export import export_checkpoint
-from wavelander.training.trainer import Trainer, progress_bar
+from wavelander.training.trainer import Trainer, bounds_at, progress_bar
 
 
 def run(config: RootConfig, ctx: RunContext) -> None:
@@ -39,18 +39,25 @@ def run(config: RootConfig, ctx: RunContext) -> None:
     final = best if best.is_file() else resolve_checkpoint(str(ctx.run_dir), config, prefer_best=False)
     exported = export_checkpoint(config, final, ctx.run_dir / "exported")
     ctx.log_artifact(exported, "exported")
+    wall = time.monotonic() - trainer.started
+    bounds = bounds_at(trainer, int(load_checkpoint(final)["iter"]))
     summary = {
         "best_success": trainer.best_success,
         "best_iteration": trainer.best_iteration,
         "constant_descent_success": baseline,
         "iterations": config.ppo.max_iterations,
-        "wall_time_s": time.monotonic() - trainer.started,
+        "wall_time_s": wall,
         "exported_from": str(final),
         "exported_iteration": int(load_checkpoint(final)["iter"]),
+        "bounds": bounds,
     }
     atomic.write_json(ctx.run_dir / "training_summary.json", summary)
-    ctx.log_metrics({"Summary/best_success": trainer.best_success, "Summary/wall_time_s": summary["wall_time_s"]})
+    ctx.log_metrics({"Summary/best_success": trainer.best_success, "Summary/wall_time_s": wall})
     ctx.console.print(
         f"best validation success {trainer.best_success:.3f} at iteration {trainer.best_iteration} "
         f"(constant descent {baseline:.3f}); exported to {exported}"
     )
+    for name, row in bounds.items():
+        ctx.console.print(
+            f"  {name}: policy {row['policy']:.3f}, wait_calm {row['wait_calm']:.3f}, constant {row['constant']:.3f}"
+        )
