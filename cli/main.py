@@ -60,7 +60,7 @@ def _interrupted(error: KeyboardInterrupt) -> str:
         return "interrupted before a run folder was created; nothing was written"
     how = {
         "train": f"resume with: wavelander train resume={run_dir}",
-        "evaluate": f"resume with: wavelander eval resume={run_dir} (episodes already in episodes.csv are kept)",
+        "evaluate": "the episodes finished so far are in its episodes.csv; re-run the command for the full grid",
         "ablate": "re-run the same command: finished cells are skipped, interrupted training resumes",
     }.get(stage, "re-run the command")
     return f"interrupted; everything finished so far is kept in {run_dir}; {how}"

@@ -96,3 +96,26 @@ def test_commands_started_together_on_a_fresh_store_each_get_their_run(tmp_path:
     runs = client.search_runs([client.get_experiment_by_name("wavelander").experiment_id])
     assert sorted(r.info.run_name for r in runs) == ["demo0", "demo1", "demo2"]
     assert all(r.info.status == "FINISHED" for r in runs)
+
+
+def test_an_interrupted_train_names_its_folder_and_the_resume_command_that_works(
+    tmp_path: Path, isolated: list[str], monkeypatch
+) -> None:
+    import wavelander.stages.train as train
+    from typer.testing import CliRunner
+    from wavelander.cli.main import app
+
+    def interrupted(config, ctx, **options) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(train, "run", interrupted)
+    result = CliRunner().invoke(app, ["train", "wave=40deg", "reward.sigma_theta=0.02", *isolated])
+    assert result.exit_code == 130
+    (line,) = result.stderr.strip().splitlines()
+    command = line.split("resume with: ", 1)[1]
+    run_dir = Path(command.split("resume=", 1)[1])
+    assert run_dir.parent == tmp_path / "train"
+    assert not set(run_dir.name) & set("=,'\"[]{}()~+ ")
+    assert json.loads((run_dir / "status.json").read_text())["status"] == "KILLED"
+    assert compose([f"resume={run_dir}"]).resume == str(run_dir)
+    assert compose(["resume=outputs/train/20250101-000000-train_wave=40deg"]).resume.endswith("wave=40deg")
