@@ -101,9 +101,10 @@ def test_commands_started_together_on_a_fresh_store_each_get_their_run(tmp_path:
 def test_an_interrupted_train_names_its_folder_and_the_resume_command_that_works(
     tmp_path: Path, isolated: list[str], monkeypatch
 ) -> None:
-    import wavelander.stages.train as train
     from typer.testing import CliRunner
     from wavelander.cli.main import app
+
+    import wavelander.stages.train as train
 
     def interrupted(config, ctx, **options) -> None:
         raise KeyboardInterrupt
