@@ -67,8 +67,49 @@ def _omegaconf_error(error: OmegaConfBaseException) -> ConfigError:
     return ConfigError(str(error).splitlines()[0], fix="check your overrides")
 
 
+def quote_value(value: object) -> str:
+    """A value in Hydra's override grammar: strings single-quoted, with Hydra's escapes (a quote, and the
+    backslashes before a quote or at the end, are escaped)."""
+    if isinstance(value, bool):
+        return str(value).lower()
+    if isinstance(value, (int, float)):
+        return repr(value)
+    text = re.sub(r"(\\*)'", lambda m: m.group(1) * 2 + "\\'", str(value))
+    return "'" + re.sub(r"(\\+)$", lambda m: m.group(1) * 2, text) + "'"
+
+
+def _refuse_group_lists(overrides: list[str]) -> None:
+    """A list for a preset group (wave=[30deg,40deg]) makes Hydra merge the presets into one, the last winning."""
+    for item in overrides:
+        key, _, value = item.lstrip("+~").partition("=")
+        if key in GROUPS and value.strip().startswith("["):
+            plural = {"wave": "eval.waves", "vehicle": "eval.vehicles"}.get(key)
+            raise ConfigError(
+                f"{item} selects several {key} presets, which would be merged into one (the last wins)",
+                fix=f"give one {key} preset" + (f", or list several with {plural}={value}" if plural else ""),
+            )
+
+
+PATH_KEYS = ("resume", "eval.policy", "deploy.policy", "export.source", "wave.replay.path", "output_dir")
+"""Keys whose values are paths: an unquoted value is quoted, so that a folder name with '=' (as older run
+folders have) or another Hydra special character is taken as it is."""
+
+
+def quote_paths(overrides: list[str]) -> list[str]:
+    """The overrides with every unquoted path value (not null) quoted for Hydra."""
+    quoted = []
+    for item in overrides:
+        key, sign, value = item.partition("=")
+        if sign and key in PATH_KEYS and value and value[0] not in "'\"" and value not in ("null", "None"):
+            item = f"{key}={quote_value(value)}"
+        quoted.append(item)
+    return quoted
+
+
 def compose_dict(overrides: list[str]) -> DictConfig:
     """Compose conf/config.yaml with the overrides into a typed DictConfig (no range checks yet)."""
+    _refuse_group_lists(list(overrides))
+    overrides = quote_paths(list(overrides))
     register_schemas()
     GlobalHydra.instance().clear()
     try:
@@ -89,6 +130,11 @@ def compose_dict(overrides: list[str]) -> DictConfig:
         raise ConfigError(str(error).splitlines()[0], fix="check your overrides") from None
     except OmegaConfBaseException as error:
         raise _omegaconf_error(error) from None
+    except (ValueError, TypeError) as error:  # Hydra raises these for overrides such as '=5'
+        raise ConfigError(
+            f"cannot use the overrides {' '.join(overrides)}: {str(error).splitlines()[0]}",
+            fix="write overrides as key=value, with a config key before '='",
+        ) from None
     finally:
         GlobalHydra.instance().clear()
 

@@ -72,3 +72,13 @@ class PPOConfig:
     """bfloat16 autocast of the PPO update (rsl-rl's use_mixed_precision); on a CPU its GRU is slower than float32."""
     torch_compile_mode: str | None = None
     """torch.compile mode of actor and critic handed to rsl-rl ('default' or None for eager)."""
+
+    def check(self) -> tuple[list[str], str] | None:
+        """The recurrent PPO splits the environments into mini-batches: there cannot be more than environments."""
+        if self.num_mini_batches > self.num_envs:
+            return (
+                ["num_mini_batches", "num_envs"],
+                f"{self.num_mini_batches} mini-batches of {self.num_envs} environments would leave some empty "
+                "(the recurrent PPO splits environments into mini-batches)",
+            )
+        return None

@@ -3,11 +3,11 @@ write its report (wavelander.deploy.sim_endpoint holds the endpoint itself)."""
 
 from __future__ import annotations
 
-import json
 import threading
 from functools import partial
 from typing import Any
 
+from wavelander import atomic
 from wavelander.config import RootConfig
 from wavelander.deploy.plant import CascadePlant, Plant
 from wavelander.deploy.sim_endpoint import EndpointReport, MavlinkEndpoint
@@ -60,7 +60,7 @@ def write_report(report: EndpointReport, ctx: Any) -> dict:
         "track": report.track,
     }
     path = ctx.run_dir / "endpoint.json"
-    path.write_text(json.dumps(summary, indent=2))
+    atomic.write_json(path, summary)
     metrics = {k: float(v) for k, v in summary.items() if isinstance(v, int | float)}
     if report.touchdown is not None:
         metrics.update({f"td_{k}": float(v) for k, v in report.touchdown.items() if not isinstance(v, str)})

@@ -7,6 +7,7 @@ import dataclasses
 import json
 from typing import Any
 
+from wavelander import atomic
 from wavelander.config import compose
 from wavelander.config.root import RootConfig
 from wavelander.evaluation.grid import cell_configs, run_grid, summarise
@@ -36,7 +37,7 @@ def disturbed_summary(config: RootConfig, ctx: RunContext, name: str) -> dict[st
         "strategies": list(config.eval.strategies),
         "cells": summarise(rows, disturbed),
     }
-    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    atomic.write_json(out / "summary.json", summary)
     return summary
 
 
@@ -50,13 +51,13 @@ def run(config: RootConfig, ctx: RunContext) -> None:
         sections = [extended_markdown(summary)]
         for name in EXTENDED_DISTURBANCES:
             sections.append(extended_markdown(disturbed_summary(config, ctx, name), f"## disturbance={name}"))
-        (ctx.run_dir / "extended.md").write_text("\n".join(sections))
+        atomic.write_text(ctx.run_dir / "extended.md", "\n".join(sections))
         ctx.console.print((ctx.run_dir / "extended.md").read_text())
         ctx.log_artifact(ctx.run_dir / "extended.md")
         return
     rows = comparison(summary)
-    (ctx.run_dir / "reproduction.json").write_text(json.dumps(rows, indent=2))
-    (ctx.run_dir / "reproduction.md").write_text(reproduction_markdown(rows, summary, policy))
+    atomic.write_json(ctx.run_dir / "reproduction.json", rows)
+    atomic.write_text(ctx.run_dir / "reproduction.md", reproduction_markdown(rows, summary, policy))
     ctx.console.print((ctx.run_dir / "reproduction.md").read_text())
     ctx.log_metrics({f"{r['vehicle']}.{r['wave']}.margin": r["margin"] for r in rows})
     ctx.log_artifact(ctx.run_dir / "reproduction.md")
