@@ -27,6 +27,12 @@ app = typer.Typer(
 
 Overrides = Annotated[list[str] | None, typer.Argument(help="Hydra overrides, e.g. wave=60deg reward.sigma_theta=0.02")]
 DryRun = Annotated[bool, typer.Option("--dry-run", help="Print the composed config and exit without work.")]
+Policy = Annotated[
+    Path | None,
+    typer.Option(
+        help="Exported policy.pt or its folder (default: the newest export under output_dir, else the shipped one)."
+    ),
+]
 
 
 def _flags(settings: dict[str, object]) -> list[str]:
@@ -119,7 +125,7 @@ def train(overrides: Overrides = None, dry_run: DryRun = False) -> None:
 def evaluate(
     overrides: Overrides = None,
     seeds: Annotated[int | None, typer.Option(min=1, help="Paired seeds per cell.")] = None,
-    policy: Annotated[Path | None, typer.Option(help="Exported policy.pt (default: newest under outputs/).")] = None,
+    policy: Policy = None,
     traces: Annotated[int | None, typer.Option(min=0, help="Write per-step traces of the first K seeds.")] = None,
     grid: Annotated[str | None, typer.Option(help="Evaluation preset to run, e.g. 'paper' for the full grid.")] = None,
     dry_run: DryRun = False,
@@ -210,7 +216,7 @@ def waves(
 def fly(
     overrides: Overrides = None,
     connect: Annotated[str | None, typer.Option(help="MAVLink connection, e.g. udpin:127.0.0.1:14540.")] = None,
-    policy: Annotated[Path | None, typer.Option(help="Exported policy.pt (default: newest under outputs/).")] = None,
+    policy: Policy = None,
     autopilot: Annotated[str | None, typer.Option(help="auto, ardupilot (GUIDED) or px4 (OFFBOARD).")] = None,
     arm: Annotated[bool | None, typer.Option("--arm/--no-arm", help="Arm the vehicle before taking over.")] = None,
     failsafe: Annotated[str | None, typer.Option(help="On stale data: climb (then hold) or hold.")] = None,
@@ -236,11 +242,13 @@ def sim_mavlink(
     perception: Annotated[
         str | None, typer.Option(help="Tag estimate from sim 'state' or rendered 'apriltag'.")
     ] = None,
+    policy: Policy = None,
     dry_run: DryRun = False,
 ) -> None:
     """Serve our MuJoCo vehicle behind a MAVLink endpoint (MAVLink-in-the-loop, not ArduPilot or PX4 SITL)."""
     settings = {"with_node": with_node, "connect": connect, "autopilot": autopilot, "latency_s": latency, "loss": loss}
     extra = _flags({f"deploy.sim.{key}": value for key, value in {**settings, "perception": perception}.items()})
+    extra += _flags({"deploy.policy": policy})
     _dispatch("sim-mavlink", extra + (overrides or []), dry_run)
 
 
@@ -254,21 +262,25 @@ def render(
     fps: Annotated[int | None, typer.Option(min=1, help="Video frame rate (25).")] = None,
     width: Annotated[int | None, typer.Option(min=16, help="Frame width per view (320).")] = None,
     height: Annotated[int | None, typer.Option(min=16, help="Frame height per view (240).")] = None,
+    policy: Policy = None,
     dry_run: DryRun = False,
 ) -> None:
     """Write an MP4 (chase camera beside the onboard camera) of the first K episodes, logged to MLflow."""
     settings = {"episodes": episodes, "perception": perception, "fps": fps, "width": width, "height": height}
-    _dispatch("render", _flags({f"deploy.render.{k}": v for k, v in settings.items()}) + (overrides or []), dry_run)
+    extra = _flags({f"deploy.render.{k}": v for k, v in settings.items()}) + _flags({"deploy.policy": policy})
+    _dispatch("render", extra + (overrides or []), dry_run)
 
 
 @app.command("eval-perception")
 def eval_perception(
     overrides: Overrides = None,
     seeds: Annotated[int | None, typer.Option(min=1, help="Paired seeds (deploy.perception_seeds, 10).")] = None,
+    policy: Policy = None,
     dry_run: DryRun = False,
 ) -> None:
     """Fly the same paired seeds on the simulator's tag pose and on rendered AprilTag estimates, side by side."""
-    _dispatch("eval-perception", _flags({"deploy.perception_seeds": seeds}) + (overrides or []), dry_run)
+    extra = _flags({"deploy.perception_seeds": seeds, "deploy.policy": policy})
+    _dispatch("eval-perception", extra + (overrides or []), dry_run)
 
 
 @app.command()

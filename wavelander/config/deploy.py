@@ -131,7 +131,8 @@ class DeployConfig:
     baud: int = bounded(921600, gt=0)
     """Serial baud rate when connect names a serial device (ignored for UDP and TCP)."""
     policy: str | None = None
-    """Exported TorchScript policy (policy.pt or its folder); None picks the newest under output_dir."""
+    """Exported TorchScript policy (policy.pt or its folder); None picks the newest exported policy under
+    output_dir, else the shipped one."""
     autopilot: str = "auto"
     """'auto' (from the HEARTBEAT), 'ardupilot' (GUIDED mode) or 'px4' (OFFBOARD mode)."""
     arm: bool = False

@@ -42,7 +42,7 @@ class EvalConfig:
     `wave` only."""
     policy: str | None = None
     """Exported TorchScript policy (policy.pt or its folder); None picks the newest exported policy under
-    output_dir."""
+    output_dir, else the shipped one."""
     success_threshold: float = bounded(0.10, gt=0.0)
     """Touchdown attitude mismatch (rad) at or below which a landing counts as a success (paper, Sec. IV); the one
     definition: evaluation, the deploy plant, training's success metric and validation, and the calm fraction of

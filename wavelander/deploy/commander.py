@@ -159,10 +159,12 @@ def gear_offset(config: RootConfig) -> np.ndarray:
 def build_commander(config: RootConfig, log: Callable[[str], None] = print) -> Commander:
     """The node's decision core for a composed config: its policy (checked against control_dt), gains and the
     evaluation's lateral-alignment rule."""
-    from wavelander.landing.policy import load_policy
+    from wavelander.landing.policy import choose_policy, load_policy
 
     cfg = config.deploy
-    policy = load_policy(cfg.policy, config.output_dir)
+    choice = choose_policy(cfg.policy, config.output_dir)
+    log(choice.line())
+    policy = load_policy(str(choice.path), config.output_dir)
     if abs(policy.control_dt - config.control_dt) > 1e-9:
         raise WavelanderError(
             f"the policy was trained at control_dt={policy.control_dt} s, this run uses {config.control_dt} s",

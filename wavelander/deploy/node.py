@@ -198,10 +198,14 @@ class OffboardNode:
         self._send(Decision(np.zeros(3), "wait", "timeout"), fresh=False)
 
 
-def build_node(config: RootConfig, log: Callable[[str], None] = print) -> OffboardNode:
-    """The node of a composed config, on the link config.deploy.connect."""
+def build_node(
+    config: RootConfig, log: Callable[[str], None] = print, commander: Commander | None = None
+) -> OffboardNode:
+    """The node of a composed config, on the link config.deploy.connect (with `commander`, or the one
+    build_commander makes)."""
     cfg = config.deploy
-    return OffboardNode(Link(cfg.connect, baud=cfg.baud), build_commander(config, log), cfg, log)
+    commander = commander if commander is not None else build_commander(config, log)
+    return OffboardNode(Link(cfg.connect, baud=cfg.baud), commander, cfg, log)
 
 
 def write_flight(result: FlightResult, ctx: Any) -> dict:

@@ -7,7 +7,10 @@ MUJOCO_GL=egl (or osmesa) in the environment before MuJoCo is first imported; `m
 
 from __future__ import annotations
 
+import atexit
 import os
+import threading
+import weakref
 from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")
@@ -77,8 +80,15 @@ class RenderScene:
         self.renderer.update_scene(self.data, camera=camera)
         return self.renderer.render()
 
+    def __enter__(self) -> RenderScene:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
     def close(self) -> None:
-        """Free the GL context (in the thread that made it)."""
+        """Free the MuJoCo render context, then the GL context (in the thread that made them); a second close
+        does nothing."""
         self.renderer.close()
 
     def onboard_gray(self) -> np.ndarray:
@@ -124,12 +134,35 @@ def _add_tag_pad(spec: mujoco.MjSpec, config: RootConfig, tags: list[PadTag]) ->
 def make_renderer(model: mujoco.MjModel, width: int, height: int) -> mujoco.Renderer:
     """An offscreen renderer, or a one-line error saying how to get one."""
     try:
-        return mujoco.Renderer(model, height, width)
+        renderer = mujoco.Renderer(model, height, width)
     except Exception as error:  # MuJoCo raises RuntimeError or a backend-specific error without a GL context
         raise WavelanderError(
             f"no offscreen OpenGL context ({str(error).splitlines()[0][:100]})",
             fix="set MUJOCO_GL=egl (or osmesa) before starting, on a machine with EGL or OSMesa",
         ) from None
+    if threading.current_thread() is threading.main_thread():
+        _close_at_exit(renderer)
+    return renderer
+
+
+_OPEN: weakref.WeakSet = weakref.WeakSet()
+"""Main-thread renderers, closed at exit if nobody closed them."""
+
+
+def _close_at_exit(renderer: mujoco.Renderer) -> None:
+    """Close `renderer` at exit unless it is closed before. MuJoCo's EGL backend registers an atexit handler that
+    terminates the display when its first context is made; a renderer freed after that (by garbage collection
+    during the interpreter's teardown) frees its render context without a GL context and crashes the process.
+    atexit runs handlers last in, first out, so this one, registered again after every new renderer (so after
+    MuJoCo's), runs before it."""
+    _OPEN.add(renderer)
+    atexit.unregister(_close_open_renderers)
+    atexit.register(_close_open_renderers)
+
+
+def _close_open_renderers() -> None:
+    for renderer in list(_OPEN):
+        renderer.close()
 
 
 def gl_available() -> bool:
@@ -155,6 +188,12 @@ class VideoWriter:
         self.writer = imageio_ffmpeg.write_frames(str(path), (width, height), fps=fps, macro_block_size=1)
         self.writer.send(None)
         self.frames = 0
+
+    def __enter__(self) -> VideoWriter:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
 
     def add(self, frame: np.ndarray) -> None:
         self.writer.send(np.ascontiguousarray(frame))

@@ -403,33 +403,37 @@ class MavlinkEndpoint:
     def serve(self, stop: threading.Event | None = None, linger_s: float = 1.0) -> EndpointReport:
         """Run in real time: wait (at most duration_s) for a client, then serve until duration_s on its clock,
         `stop`, or linger_s after the vehicle is disarmed on the pad."""
-        if self.perception is not None:
-            self.measure = self.perception()
-        boot = time.monotonic()
-        while True:
-            self._now = now = time.monotonic() - boot
-            t = self.clock(now)
-            waited = now if self.clock_start is None else t
-            if (stop is not None and stop.is_set()) or waited > self.cfg.duration_s:
-                break
-            if self.disarmed_at is not None and t - self.disarmed_at > linger_s:
-                break
-            while (msg := self.conn.recv_match(blocking=False)) is not None:
-                if msg.get_type() == "BAD_DATA":
-                    continue
-                if self.clock_start is None:
-                    self.clock_start = now
-                    self.report.client_at = now
-                self._later(now, "in", msg)
-            self._deliver(now)
-            if self.clock_start is not None:
-                self._fly(self.clock(now))
-            self._publish(now)
-            time.sleep(0.0005)
+        try:
+            if self.perception is not None:
+                self.measure = self.perception()
+            boot = time.monotonic()
+            while True:
+                self._now = now = time.monotonic() - boot
+                t = self.clock(now)
+                waited = now if self.clock_start is None else t
+                if (stop is not None and stop.is_set()) or waited > self.cfg.duration_s:
+                    break
+                if self.disarmed_at is not None and t - self.disarmed_at > linger_s:
+                    break
+                while (msg := self.conn.recv_match(blocking=False)) is not None:
+                    if msg.get_type() == "BAD_DATA":
+                        continue
+                    if self.clock_start is None:
+                        self.clock_start = now
+                        self.report.client_at = now
+                    self._later(now, "in", msg)
+                self._deliver(now)
+                if self.clock_start is not None:
+                    self._fly(self.clock(now))
+                self._publish(now)
+                time.sleep(0.0005)
+        finally:
+            # The renderer's GL context belongs to this thread and must be freed here, before the interpreter's
+            # teardown terminates the EGL display.
+            if isinstance(self.measure, RenderedTag):
+                self.measure.close()
+            self.conn.close()
         self.report.touchdown = self.plant.touchdown
-        if isinstance(self.measure, RenderedTag):
-            self.measure.close()
-        self.conn.close()
         return self.report
 
 
@@ -463,6 +467,12 @@ class RenderedTag:
         position, _, rotation, _ = plant.vehicle()
         self.scene.show(position, rotation, *plant.pad())
         return self.detector.measure(self.scene.onboard_gray())
+
+    def __enter__(self) -> RenderedTag:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
 
     def close(self) -> None:
         self.scene.close()
@@ -525,6 +535,11 @@ def sim_mavlink(
     for key, value in options.items():
         if value is not None:
             setattr(config.deploy.sim, key, value)
+    commander = None
+    if with_node:
+        from wavelander.deploy.commander import build_commander
+
+        commander = build_commander(config, ctx.console.print)  # a bad policy fails before any socket, thread or GL
     endpoint = build_endpoint(config)
     ctx.console.print(
         f"MAVLink-in-the-loop against wavelander's own {config.vehicle.name} model (not ArduPilot/PX4 SITL), "
@@ -537,14 +552,14 @@ def sim_mavlink(
         stop = threading.Event()
         thread = threading.Thread(target=lambda: holder.update(report=endpoint.serve(stop)), daemon=True)
         thread.start()
-        node = build_node(config, ctx.console.print)
+        node = build_node(config, ctx.console.print, commander)
         try:
             write_flight(node.fly(), ctx)
         finally:
             node.link.close()
             thread.join(timeout=2.0 if endpoint.plant.touchdown else 0.0)  # it lingers 1 s after the disarm
             stop.set()
-            thread.join(timeout=5.0)
+            thread.join()  # the serving loop sees `stop` within one pass and frees its GL context itself
         report = holder["report"]
     else:
         report = endpoint.serve()

@@ -8,6 +8,7 @@ control_dt, rnn_num_layers, rnn_hidden_dim and obs_size.
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -15,28 +16,46 @@ import torch
 
 from wavelander.errors import CheckpointError
 from wavelander.landing.observation import OBSERVATION_NAMES, OBSERVATION_SIZE
+from wavelander.policies import SHIPPED, shipped_policy
 
 CHUNK = 128
 """Rows per policy call: inference always runs on [CHUNK, 4] blocks so that a row's action never depends on how
 many other episodes share the call (BLAS kernels are chosen by shape)."""
 
 
+@dataclass(frozen=True)
+class PolicyChoice:
+    """The policy.pt a stage flies and why that one: given, the newest export, or the shipped policy."""
+
+    path: Path
+    origin: str
+
+    def line(self) -> str:
+        """One line for the terminal: which policy, and why."""
+        return f"policy: {self.path} ({self.origin})"
+
+
+def choose_policy(path: str | None, output_dir: str) -> PolicyChoice:
+    """The policy to fly, in this order: `path` (a file, or a folder holding policy.pt or exported/policy.pt),
+    else the newest exported policy under output_dir, else the shipped one."""
+    if path is not None:
+        candidate = Path(path)
+        for option in (candidate, candidate / "policy.pt", candidate / "exported" / "policy.pt"):
+            if option.is_file():
+                shipped = option.resolve().parent.parent == SHIPPED
+                return PolicyChoice(option, "the shipped policy" if shipped else "as given")
+        raise CheckpointError(f"policy file not found: {path}", fix="pass --policy PATH/TO/exported/policy.pt")
+    found = sorted(Path(output_dir).glob("**/exported/policy.pt"), key=lambda p: p.stat().st_mtime)
+    if found:
+        return PolicyChoice(found[-1], f"the newest export under {output_dir}/; --policy picks another")
+    return PolicyChoice(
+        shipped_policy(), f"no export under {output_dir}/, so the shipped policy; --policy picks another"
+    )
+
+
 def find_policy(path: str | None, output_dir: str) -> Path:
-    """The policy.pt to load: `path` (a file or a folder holding policy.pt or exported/policy.pt), or the newest
-    exported policy under output_dir."""
-    if path is None:
-        found = sorted(Path(output_dir).glob("**/exported/policy.pt"), key=lambda p: p.stat().st_mtime)
-        if not found:
-            raise CheckpointError(
-                f"no exported policy under {output_dir}/",
-                fix="train one (wavelander train) or pass --policy PATH/TO/policy.pt",
-            )
-        return found[-1]
-    candidate = Path(path)
-    for option in (candidate, candidate / "policy.pt", candidate / "exported" / "policy.pt"):
-        if option.is_file():
-            return option
-    raise CheckpointError(f"policy file not found: {path}", fix="pass --policy PATH/TO/exported/policy.pt")
+    """The policy.pt that `choose_policy` picks."""
+    return choose_policy(path, output_dir).path
 
 
 class ExportedPolicy:

@@ -7,6 +7,7 @@ stage module has `run(config: RootConfig, ctx: RunContext, **options) -> None`.
 from __future__ import annotations
 
 import importlib
+import os
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -28,6 +29,9 @@ STAGES: dict[str, str] = {
     "fly-ros2": "wavelander.stages.fly_ros2",
 }
 """Stage name -> the module whose `run` it is."""
+OFFSCREEN_GL = ("render", "eval-perception", "sim-mavlink")
+"""Stages that render offscreen: MuJoCo binds its GL backend when it is first imported, so MUJOCO_GL defaults to
+egl (headless, no display needed) before their modules load."""
 
 
 def resolve(name: str) -> Callable[..., Any]:
@@ -35,6 +39,8 @@ def resolve(name: str) -> Callable[..., Any]:
     if name not in STAGES:
         raise WavelanderError(f"unknown stage '{name}'", fix=f"use one of: {', '.join(STAGES)}")
     module_name = STAGES[name]
+    if name in OFFSCREEN_GL:
+        os.environ.setdefault("MUJOCO_GL", "egl")
     try:
         module = importlib.import_module(module_name)
     except ModuleNotFoundError as error:

@@ -3,6 +3,7 @@ figures and MLflow logs."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from pathlib import Path
 
@@ -10,20 +11,21 @@ from wavelander.config import RootConfig
 from wavelander.evaluation import figures
 from wavelander.evaluation.grid import cell_configs, run_grid, summarise, table_markdown, write_traces
 from wavelander.evaluation.strategies import STRATEGIES
-from wavelander.landing.policy import find_policy
+from wavelander.landing.policy import choose_policy
 from wavelander.runtime.run_context import RunContext
 
 
 def run(config: RootConfig, ctx: RunContext) -> None:
     """The `evaluate` stage: run the grid into ctx.run_dir, then log the summary and the folder to MLflow."""
+    policy = None
+    if any(STRATEGIES[s].needs_policy for s in config.eval.strategies if s in STRATEGIES):
+        choice = choose_policy(config.eval.policy, config.output_dir)
+        ctx.console.print(choice.line())
+        policy = str(choice.path)
+        config = dataclasses.replace(config, eval=dataclasses.replace(config.eval, policy=policy))
     vehicles, waves = cell_configs(config, list(getattr(ctx, "overrides", [])))
     out = Path(ctx.run_dir)
     rows, traces, wall = run_grid(config, vehicles, waves, out, ctx.console)
-    policy = (
-        str(find_policy(config.eval.policy, config.output_dir))
-        if any(STRATEGIES[s].needs_policy for s in config.eval.strategies)
-        else None
-    )
     wave_names = [w.name for w in waves]
     vehicle_names = [v.name for v in vehicles]
     cells = summarise(rows, config)

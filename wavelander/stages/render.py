@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from contextlib import ExitStack
 
 import numpy as np
 
@@ -27,19 +28,20 @@ def run(config: RootConfig, ctx: RunContext) -> None:
     cfg = config.deploy
     episodes, perception, fps = cfg.render.episodes, cfg.render.perception, cfg.render.fps
     width, height = cfg.render.width, cfg.render.height
-    scene = RenderScene(config, width, height)
     commander = build_commander(config, ctx.console.print)
     video_path = ctx.run_dir / "render.mp4"
-    video = VideoWriter(video_path, 2 * width, height, fps)
-
-    def show(plant: CascadePlant) -> None:
-        position, _, rotation, _ = plant.vehicle()
-        scene.show(position, rotation, *plant.pad())
-
-    measure = true_tag if perception == "state" else RenderedTag(config)
-
     rows = []
-    try:
+    # GL resources last in, first out, each closed on every path: a renderer left to the interpreter's teardown
+    # is freed after MuJoCo's atexit handler has terminated the EGL display, which crashes the process.
+    with ExitStack() as stack:
+        scene = stack.enter_context(RenderScene(config, width, height))
+        measure = true_tag if perception == "state" else stack.enter_context(RenderedTag(config))
+        video = stack.enter_context(VideoWriter(video_path, 2 * width, height, fps))
+
+        def show(plant: CascadePlant) -> None:
+            position, _, rotation, _ = plant.vehicle()
+            scene.show(position, rotation, *plant.pad())
+
         for episode, (h0, x0, y0) in enumerate(initial_conditions(config, episodes)):
             plant = CascadePlant(config, h0, (x0, y0), episode, config.eval.time_limit_s)
             per_frame = max(1, round(1.0 / fps / plant.dt))
@@ -73,11 +75,6 @@ def run(config: RootConfig, ctx: RunContext) -> None:
                 )
                 + f", {result.tag_misses} tag misses"
             )
-    finally:
-        video.close()
-        scene.close()
-        if isinstance(measure, RenderedTag):
-            measure.close()
     summary = {"perception": perception, "frames": video.frames, "fps": fps, "episodes": rows}
     (ctx.run_dir / "render.json").write_text(json.dumps(summary, indent=2))
     landed = [r["touchdown"] for r in rows if r["touchdown"] is not None]
