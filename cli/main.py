@@ -78,11 +78,17 @@ def _compose(stage: str, overrides: list[str]):
 
 
 def _print_config(config) -> None:
+    """Highlighted YAML on a terminal; plain YAML, every line whole, into a pipe or a file."""
     from omegaconf import OmegaConf
     from rich.console import Console
     from rich.syntax import Syntax
 
-    Console().print(Syntax(OmegaConf.to_yaml(OmegaConf.structured(config)), "yaml"))
+    text = OmegaConf.to_yaml(OmegaConf.structured(config))
+    console = Console()
+    if console.is_terminal:
+        console.print(Syntax(text, "yaml"))
+    else:
+        sys.stdout.write(text)
 
 
 def _dispatch(stage: str, overrides: list[str], dry_run: bool, **options: object) -> None:

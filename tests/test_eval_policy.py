@@ -12,7 +12,8 @@ import pytest
 from test_eval_fixtures import write_policy
 
 from wavelander.errors import CheckpointError
-from wavelander.landing.policy import load_policy
+from wavelander.landing.policy import PolicyChoice, choose_policy, load_policy
+from wavelander.policies import shipped_policy
 
 
 def test_loads_from_the_file_its_folder_or_the_run_folder(tmp_path: Path) -> None:
@@ -59,9 +60,19 @@ def test_bad_policy_files_are_one_line_checkpoint_errors(tmp_path: Path, damage:
     assert "\n" not in raised.value.one_line()
 
 
-def test_no_exported_policy_is_a_clear_error(tmp_path: Path) -> None:
-    with pytest.raises(CheckpointError, match="no exported policy"):
-        load_policy(None, str(tmp_path))
+def test_without_any_export_the_shipped_policy_is_taken_and_said(tmp_path: Path) -> None:
+    choice = choose_policy(None, str(tmp_path))
+    assert choice.path == shipped_policy() and load_policy(None, str(tmp_path)).path == shipped_policy()
+    assert "shipped policy" in choice.line() and "--policy" in choice.line() and "\n" not in choice.line()
+
+
+def test_a_given_policy_wins_over_the_newest_export(tmp_path: Path) -> None:
+    newest = write_policy(tmp_path / "train" / "b")
+    given = write_policy(tmp_path / "elsewhere")
+    os.utime(given, (time.time() - 100, time.time() - 100))
+    assert choose_policy(str(given), str(tmp_path)) == PolicyChoice(given, "as given")
+    assert choose_policy(None, str(tmp_path)).path == newest
+    assert choose_policy(str(shipped_policy().parent), str(tmp_path)).origin == "the shipped policy"
 
 
 def test_a_rows_action_does_not_depend_on_the_other_rows(tmp_path: Path) -> None:

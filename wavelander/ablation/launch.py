@@ -46,12 +46,11 @@ def eval_waves(config: RootConfig, sweep: Sweep) -> list[str]:
 
 def describe(config: RootConfig, sweep: Sweep) -> None:
     """Print the cells and what each will run (for --dry-run)."""
-    from rich.console import Console
-
     from wavelander.config.compose import compose
     from wavelander.runtime.registry import stage_overrides
+    from wavelander.runtime.terminal import make_console
 
-    console = Console()
+    console = make_console()
     waves = eval_waves(config, sweep)
     console.print(f"{len(sweep.cells)} cell(s); fixed: {' '.join(sweep.fixed) or '(none)'}")
     for cell in sweep.cells:

@@ -552,12 +552,16 @@ def sim_mavlink(
         stop = threading.Event()
         thread = threading.Thread(target=lambda: holder.update(report=endpoint.serve(stop)), daemon=True)
         thread.start()
-        node = build_node(config, ctx.console.print, commander)
+        # The serving thread is stopped and joined on every path: a thread still stepping MuJoCo or rendering
+        # while the interpreter exits crashes it (EGL's atexit handler terminates the display under it).
         try:
-            write_flight(node.fly(), ctx)
+            node = build_node(config, ctx.console.print, commander)
+            try:
+                write_flight(node.fly(), ctx)
+            finally:
+                node.link.close()
+                thread.join(timeout=2.0 if endpoint.plant.touchdown else 0.0)  # it lingers 1 s after the disarm
         finally:
-            node.link.close()
-            thread.join(timeout=2.0 if endpoint.plant.touchdown else 0.0)  # it lingers 1 s after the disarm
             stop.set()
             thread.join()  # the serving loop sees `stop` within one pass and frees its GL context itself
         report = holder["report"]

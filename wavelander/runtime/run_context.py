@@ -25,6 +25,7 @@ from rich.console import Console
 from wavelander.config.root import RootConfig
 from wavelander.errors import ConfigError, TrackingError
 from wavelander.runtime.provenance import provenance
+from wavelander.runtime.terminal import make_console
 from wavelander.runtime.tracking import Tracker, resolve_uri
 
 
@@ -169,7 +170,7 @@ def run_context(
         config=config,
         run_dir=run_dir,
         device=device,
-        console=console or Console(stderr=True),
+        console=console or make_console(stderr=True),
         tracker=tracker,
         overrides=list(overrides),
     )

@@ -11,7 +11,6 @@ import csv
 import json
 
 import numpy as np
-from rich.table import Table
 
 from wavelander.config import RootConfig
 from wavelander.deploy.commander import build_commander
@@ -21,6 +20,7 @@ from wavelander.deploy.plant import CascadePlant
 from wavelander.deploy.sim_endpoint import RenderedTag
 from wavelander.landing.episode import initial_conditions
 from wavelander.runtime.run_context import RunContext
+from wavelander.runtime.terminal import markdown_table, print_markdown
 
 
 def run(config: RootConfig, ctx: RunContext) -> None:
@@ -63,12 +63,10 @@ def run(config: RootConfig, ctx: RunContext) -> None:
         writer.writerows(rows)
     summary = {p: summarise([r for r in rows if r["perception"] == p]) for p in ("state", "apriltag")}
     (ctx.run_dir / "perception.json").write_text(json.dumps(summary, indent=2))
-    table = Table(title=f"{config.vehicle.name}, wave={config.wave.name}, {seeds} paired seeds: tag pose source")
-    for column in ("perception", *next(iter(summary.values())).keys()):
-        table.add_column(column, justify="right")
-    for perception, values in summary.items():
-        table.add_row(perception, *(f"{v:.3f}" for v in values.values()))
-    ctx.console.print(table)
+    title = f"{config.vehicle.name}, wave={config.wave.name}, {seeds} paired seeds: tag pose source"
+    header = ("perception", *next(iter(summary.values())).keys())
+    rows = [(perception, *(f"{v:.3f}" for v in values.values())) for perception, values in summary.items()]
+    print_markdown(ctx.console, markdown_table(header, rows, title))
     ctx.log_metrics({f"{p}_{k}": v for p, values in summary.items() for k, v in values.items()})
     ctx.log_artifact(path)
     ctx.log_artifact(ctx.run_dir / "perception.json")

@@ -13,6 +13,7 @@ from wavelander.evaluation.grid import cell_configs, run_grid, summarise, table_
 from wavelander.evaluation.strategies import STRATEGIES
 from wavelander.landing.policy import choose_policy
 from wavelander.runtime.run_context import RunContext
+from wavelander.runtime.terminal import print_markdown
 
 
 def run(config: RootConfig, ctx: RunContext) -> None:
@@ -55,7 +56,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
             shown[: max(1, min(3, len(shown)))], config.eval.success_threshold, out / "policy_behaviour.png"
         )
     ctx.console.print(f"[bold]eval[/] {len(rows)} episodes in {wall:.1f} s ({simulated / max(wall, 1e-9):.0f} sim-s/s)")
-    ctx.console.print((out / "table.md").read_text())
+    print_markdown(ctx.console, (out / "table.md").read_text())
     metrics = {"wall_s": wall, "sim_s_per_wall_s": summary["sim_s_per_wall_s"] or 0.0}
     for cell in cells:
         prefix = f"{cell['vehicle']}.{cell['wave']}.{cell['strategy']}"

@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import json
 
-from rich.table import Table
-
 from wavelander.config.root import RootConfig
 from wavelander.motion.statistics import plot_trajectories, sample_trajectories, wave_statistics
 from wavelander.runtime.run_context import RunContext
+from wavelander.runtime.terminal import markdown_table, print_markdown
 
 
 def run(config: RootConfig, ctx: RunContext) -> None:
@@ -20,12 +19,9 @@ def run(config: RootConfig, ctx: RunContext) -> None:
     figure = ctx.run_dir / "waves.png"
     plot_trajectories(trajectory, f"wave={config.wave.name}, {seeds} seeds", str(figure), config.eval.success_threshold)
 
-    table = Table(title=f"wave={config.wave.name}: {seeds} realisations of {duration_s:g} s")
-    table.add_column("statistic")
-    table.add_column("value", justify="right")
-    for key, value in stats.items():
-        table.add_row(key, f"{value:.3f}")
-    ctx.console.print(table)
+    title = f"wave={config.wave.name}: {seeds} realisations of {duration_s:g} s"
+    rows = [(key, f"{value:.3f}") for key, value in stats.items()]
+    print_markdown(ctx.console, markdown_table(("statistic", "value"), rows, title))
     ctx.console.print(f"figure: {figure}")
     ctx.log_metrics(stats)
     ctx.log_artifact(ctx.run_dir / "waves.json")
