@@ -227,11 +227,15 @@ def fly(
     arm: Annotated[bool | None, typer.Option("--arm/--no-arm", help="Arm the vehicle before taking over.")] = None,
     failsafe: Annotated[str | None, typer.Option(help="On stale data: climb (then hold) or hold.")] = None,
     camera: Annotated[str | None, typer.Option(help="V4L2 device or video file for the tag estimate.")] = None,
+    backend: Annotated[
+        str | None, typer.Option(help="torchscript (policy.pt) or onnx (policy.onnx through onnxruntime).")
+    ] = None,
     dry_run: DryRun = False,
 ) -> None:
     """Land a real or simulated vehicle: the exported policy as a MAVLink offboard node (velocity setpoints)."""
     settings = {"connect": connect, "policy": policy, "autopilot": autopilot, "arm": arm, "failsafe": failsafe}
-    extra = _flags({f"deploy.{key}": value for key, value in {**settings, "camera": camera}.items()})
+    settings |= {"camera": camera, "backend": backend}
+    extra = _flags({f"deploy.{key}": value for key, value in settings.items()})
     _dispatch("fly", extra + (overrides or []), dry_run)
 
 

@@ -2,16 +2,18 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
-import onnxruntime as ort
 import pytest
 import torch
 from rsl_rl.models import RNNModel
 from tensordict import TensorDict
 
-from wavelander.training.export import InferencePolicy, actor_kwargs, write_exported
+from wavelander.config import compose
+from wavelander.landing.policy import OnnxModule, load_policy
+from wavelander.training.export import InferencePolicy, actor_kwargs, policy_metadata, write_exported
 
 ARCH = {
     "hidden_dims": [128, 64],
@@ -37,13 +39,22 @@ def trained_actor() -> RNNModel:
     return actor
 
 
-@pytest.mark.parametrize("batch", [1, 7])
-def test_torchscript_and_onnx_match_the_eager_actor(trained_actor: RNNModel, tmp_path: Path, batch: int) -> None:
-    out = write_exported(InferencePolicy(trained_actor), tmp_path, {"rnn_hidden_dim": 64})
+ort = pytest.importorskip("onnxruntime")
+
+
+@pytest.fixture(scope="module")
+def exported(trained_actor: RNNModel, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return write_exported(InferencePolicy(trained_actor), tmp_path_factory.mktemp("exported"), {"rnn_hidden_dim": 64})
+
+
+@pytest.mark.parametrize("batch", [1, 7, 300])
+def test_torchscript_and_onnx_match_the_eager_actor(trained_actor: RNNModel, exported: Path, batch: int) -> None:
+    out = exported
     scripted = torch.jit.load(str(out / "policy.pt"))
     session = ort.InferenceSession(str(out / "policy.onnx"))
     assert [i.name for i in session.get_inputs()] == ["obs", "h_in"]
-    assert [o.name for o in session.get_outputs()] == ["action", "h_out"]
+    assert [o.name for o in session.get_outputs()] == ["actions", "h_out"]
+    assert session.get_outputs()[0].shape[0] == session.get_inputs()[0].shape[0] == "batch"
     trained_actor.reset()
     hidden = torch.zeros(1, batch, 64)
     hidden_onnx = hidden.numpy()
@@ -64,3 +75,27 @@ def test_the_normaliser_is_baked_in(trained_actor: RNNModel) -> None:
     policy = InferencePolicy(trained_actor)
     obs = torch.tensor([[1.0, -0.2, 0.1, 0.0]])
     assert torch.allclose(policy.normalizer(obs), torch.zeros(1, 4), atol=0.1)
+
+
+def test_the_onnx_backend_flies_like_torchscript(exported: Path, tmp_path: Path) -> None:
+    meta = {"action_clip": 0.45, "control_dt": 0.02, "rnn_num_layers": 1, "rnn_hidden_dim": 64, "obs_size": 4}
+    (exported / "policy.json").write_text(json.dumps(meta))
+    scripted = load_policy(str(exported), str(tmp_path))
+    onnx = load_policy(str(exported), str(tmp_path), backend="onnx")
+    assert isinstance(onnx.module, OnnxModule)
+    obs = np.random.default_rng(1).normal(size=(300, 4))
+    scripted.reset(300)
+    onnx.reset(300)
+    for _ in range(5):
+        np.testing.assert_allclose(onnx.act(obs), scripted.act(obs), atol=1e-5)
+    rows = np.array([3, 150, 299])
+    np.testing.assert_allclose(onnx.act(obs[rows], rows), scripted.act(obs[rows], rows), atol=1e-5)
+
+
+def test_policy_metadata_names_its_source_by_id_and_relative_paths(tmp_path: Path) -> None:
+    checkpoint = tmp_path / "train" / "20261213-run" / "checkpoints" / "best.pt"
+    payload = {"iter": 3, "infos": {"architecture": ARCH, "action_clip": 0.45, "control_dt": 0.02}}
+    meta = policy_metadata(compose([]), payload, checkpoint, "abc123")
+    assert meta["source_run"] == "20261213-run" and meta["source_mlflow_run_id"] == "abc123"
+    assert meta["checkpoint"] == "checkpoints/best.pt"
+    assert str(tmp_path) not in json.dumps(meta)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
-import onnxruntime
+import pytest
 import torch
 
 from wavelander.landing.observation import OBSERVATION_NAMES
@@ -25,9 +25,16 @@ def test_shipped_files_load_and_match_their_metadata() -> None:
     hidden = np.zeros((meta["rnn_num_layers"], 5, meta["rnn_hidden_dim"]), dtype=np.float32)
     with torch.no_grad():
         scripted, _ = torch.jit.load(str(path))(torch.as_tensor(obs), torch.as_tensor(hidden))
+    onnxruntime = pytest.importorskip("onnxruntime")
     session = onnxruntime.InferenceSession(str(path.parent / "policy.onnx"))
-    onnx_action = session.run(None, {"obs": obs, "h_in": hidden})[0]
+    assert [o.name for o in session.get_outputs()] == ["actions", "h_out"]
+    onnx_action = session.run(["actions"], {"obs": obs, "h_in": hidden})[0]
     np.testing.assert_allclose(onnx_action, scripted.numpy(), atol=1e-5)
+
+
+def test_shipped_metadata_holds_no_absolute_path() -> None:
+    meta = json.loads((shipped_policy().parent / "policy.json").read_text())
+    assert not [value for value in meta.values() if isinstance(value, str) and value.startswith("/")]
 
 
 def test_shipped_policy_records_its_training() -> None:

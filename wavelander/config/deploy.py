@@ -133,6 +133,8 @@ class DeployConfig:
     policy: str | None = None
     """Exported TorchScript policy (policy.pt or its folder); None picks the newest exported policy under
     output_dir, else the shipped one."""
+    backend: str = "torchscript"
+    """How the policy runs: 'torchscript' (policy.pt) or 'onnx' (policy.onnx beside it, through onnxruntime)."""
     autopilot: str = "auto"
     """'auto' (from the HEARTBEAT), 'ardupilot' (GUIDED mode) or 'px4' (OFFBOARD mode)."""
     arm: bool = False
@@ -187,6 +189,8 @@ class DeployConfig:
         """Enumerated options and vector sizes."""
         if self.autopilot not in ("auto", "ardupilot", "px4"):
             return ["autopilot"], f"'{self.autopilot}' is not one of auto, ardupilot, px4"
+        if self.backend not in ("torchscript", "onnx"):
+            return ["backend"], f"'{self.backend}' is not one of torchscript, onnx"
         if self.failsafe not in ("climb", "hold"):
             return ["failsafe"], f"'{self.failsafe}' is not one of climb, hold"
         if len(self.camera_position_m) != 3 or len(self.camera_rotation) != 9:

@@ -164,7 +164,7 @@ def build_commander(config: RootConfig, log: Callable[[str], None] = print) -> C
     cfg = config.deploy
     choice = choose_policy(cfg.policy, config.output_dir)
     log(choice.line())
-    policy = load_policy(str(choice.path), config.output_dir)
+    policy = load_policy(str(choice.path), config.output_dir, cfg.backend)
     if abs(policy.control_dt - config.control_dt) > 1e-9:
         raise WavelanderError(
             f"the policy was trained at control_dt={policy.control_dt} s, this run uses {config.control_dt} s",

@@ -58,10 +58,37 @@ def find_policy(path: str | None, output_dir: str) -> Path:
     return choose_policy(path, output_dir).path
 
 
+BACKENDS = ("torchscript", "onnx")
+"""How an exported policy runs: policy.pt through TorchScript, or policy.onnx through onnxruntime (no TorchScript
+needed on a companion computer)."""
+
+
+class OnnxModule:
+    """policy.onnx through onnxruntime, called like the TorchScript module: (obs, hidden) -> (action, hidden)."""
+
+    def __init__(self, path: Path) -> None:
+        try:
+            import onnxruntime
+        except ImportError:
+            raise CheckpointError(
+                "onnxruntime is not installed", fix="pip install 'wavelander[deploy]' (or pip install onnxruntime)"
+            ) from None
+        self.session = onnxruntime.InferenceSession(str(path), providers=["CPUExecutionProvider"])
+        self.inputs = [i.name for i in self.session.get_inputs()]
+
+    def __call__(self, obs: torch.Tensor, hidden: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        feeds = (np.ascontiguousarray(obs.numpy()), np.ascontiguousarray(hidden.numpy()))
+        action, hidden_out = self.session.run(None, dict(zip(self.inputs, feeds, strict=True)))
+        return torch.from_numpy(action), torch.from_numpy(hidden_out)
+
+    def eval(self) -> OnnxModule:
+        return self
+
+
 class ExportedPolicy:
     """A loaded policy with one GRU hidden state per episode row."""
 
-    def __init__(self, module: torch.jit.ScriptModule, meta: dict, path: Path) -> None:
+    def __init__(self, module: torch.jit.ScriptModule | OnnxModule, meta: dict, path: Path) -> None:
         self.module = module
         self.meta = meta
         self.path = path
@@ -112,8 +139,9 @@ class ExportedPolicy:
         return np.clip(out, -self.action_clip, self.action_clip)
 
 
-def load_policy(path: str | None, output_dir: str) -> ExportedPolicy:
-    """Find, load and validate an exported policy; every failure is a one-line CheckpointError."""
+def load_policy(path: str | None, output_dir: str, backend: str = "torchscript") -> ExportedPolicy:
+    """Find, load and validate an exported policy (its policy.pt, or with backend='onnx' the policy.onnx beside
+    it); every failure is a one-line CheckpointError."""
     file = find_policy(path, output_dir)
     meta_file = file.with_name("policy.json")
     if not meta_file.is_file():
@@ -134,12 +162,20 @@ def load_policy(path: str | None, output_dir: str) -> ExportedPolicy:
             f"{OBSERVATION_SIZE} {list(OBSERVATION_NAMES)}",
             fix="export a policy trained on the [h, hdot, tilt, tilt_rate] observation",
         )
+    if backend not in BACKENDS:
+        raise CheckpointError(f"unknown policy backend '{backend}'", fix=f"use one of: {', '.join(BACKENDS)}")
+    if backend == "onnx":
+        file = file.with_name("policy.onnx")
+        if not file.is_file():
+            raise CheckpointError(f"{file} is missing", fix="re-export the policy (wavelander export)")
     try:
-        module = torch.jit.load(str(file), map_location="cpu")
-    except Exception as error:  # torch raises RuntimeError, ValueError or pickle errors for a damaged archive
+        module = OnnxModule(file) if backend == "onnx" else torch.jit.load(str(file), map_location="cpu")
+    except CheckpointError:
+        raise
+    except Exception as error:  # torch and onnxruntime raise RuntimeError, ValueError or pickle errors
         first = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
         raise CheckpointError(
-            f"{file} is not a loadable TorchScript policy ({first[:120]})", fix="re-export the policy"
+            f"{file} is not a loadable {backend} policy ({first[:120]})", fix="re-export the policy"
         ) from None
     module.eval()
     policy = ExportedPolicy(module, meta, file)

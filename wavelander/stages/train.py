@@ -37,7 +37,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
             trainer.runner.learn(remaining)
     best = ctx.run_dir / CHECKPOINT_DIR / BEST
     final = best if best.is_file() else resolve_checkpoint(str(ctx.run_dir), config, prefer_best=False)
-    exported = export_checkpoint(config, final, ctx.run_dir / "exported")
+    exported = export_checkpoint(config, final, ctx.run_dir / "exported", ctx.mlflow_run_id)
     ctx.log_artifact(exported, "exported")
     summary = {
         "best_success": trainer.best_success,

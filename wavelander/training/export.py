@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import copy
 import json
-import warnings
 from pathlib import Path
 from typing import Any
 
@@ -25,6 +24,10 @@ from wavelander.errors import CheckpointError
 from wavelander.landing.observation import OBSERVATION_NAMES, OBSERVATION_SIZE, OBSERVATION_UNITS
 from wavelander.runtime.provenance import git_state
 from wavelander.training.checkpoint import load_checkpoint
+
+ONNX_INPUTS = ("obs", "h_in")
+ONNX_OUTPUTS = ("actions", "h_out")
+"""Names in policy.onnx; `actions` as rsl-rl's and Isaac Lab's exporters name it."""
 
 
 class InferencePolicy(nn.Module):
@@ -97,24 +100,28 @@ def write_exported(policy: InferencePolicy, out_dir: Path, metadata: dict[str, A
     torch.jit.script(policy).save(str(out_dir / "policy.pt"))
     obs = torch.zeros(2, OBSERVATION_SIZE)
     hidden = policy.initial_hidden(2)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        torch.onnx.export(
-            policy,
-            (obs, hidden),
-            str(out_dir / "policy.onnx"),
-            input_names=["obs", "h_in"],
-            output_names=["action", "h_out"],
-            dynamic_axes={"obs": {0: "batch"}, "h_in": {1: "batch"}, "action": {0: "batch"}, "h_out": {1: "batch"}},
-            opset_version=18,
-            dynamo=False,
-        )
+    batch = torch.export.Dim("batch", min=1)
+    torch.onnx.export(
+        policy,
+        (obs, hidden),
+        str(out_dir / "policy.onnx"),
+        input_names=list(ONNX_INPUTS),
+        output_names=list(ONNX_OUTPUTS),
+        dynamic_shapes={"obs": {0: batch}, "hidden": {1: batch}},
+        opset_version=18,
+        dynamo=True,
+        verbose=False,
+    )
     (out_dir / "policy.json").write_text(json.dumps(metadata, indent=2))
     return out_dir
 
 
-def policy_metadata(config: RootConfig, payload: dict[str, Any], checkpoint: Path, source_run: str) -> dict:
-    """The policy.json contract read by evaluation and deployment."""
+def policy_metadata(
+    config: RootConfig, payload: dict[str, Any], checkpoint: Path, source_mlflow_run_id: str | None = None
+) -> dict:
+    """The policy.json contract read by evaluation and deployment. The source is named by ids and paths relative
+    to its run folder (<output_dir>/train/<source_run>/<checkpoint>), never by this machine's absolute paths."""
+    run_dir = checkpoint.resolve().parent.parent
     arch = payload["infos"]["architecture"]
     return {
         "observation": list(OBSERVATION_NAMES),
@@ -125,17 +132,19 @@ def policy_metadata(config: RootConfig, payload: dict[str, Any], checkpoint: Pat
         "rnn_hidden_dim": arch["rnn_hidden_dim"],
         "rnn_num_layers": arch["rnn_num_layers"],
         "obs_size": OBSERVATION_SIZE,
-        "source_run": source_run,
+        "source_run": run_dir.name,
+        "source_mlflow_run_id": source_mlflow_run_id,
         "git_commit": git_state()[0],
-        "checkpoint": str(checkpoint.resolve()),
+        "checkpoint": checkpoint.resolve().relative_to(run_dir).as_posix(),
         "iteration": int(payload["iter"]),
         "validation_success": payload["infos"].get("validation_success"),
     }
 
 
-def export_checkpoint(config: RootConfig, checkpoint: Path, out_dir: Path) -> Path:
-    """Export one checkpoint file into out_dir."""
+def export_checkpoint(
+    config: RootConfig, checkpoint: Path, out_dir: Path, source_mlflow_run_id: str | None = None
+) -> Path:
+    """Export one checkpoint file into out_dir (source_mlflow_run_id: the MLflow run that trained it, if known)."""
     payload = load_checkpoint(checkpoint)
-    source_run = str(checkpoint.resolve().parent.parent)
     policy = InferencePolicy(actor_from_checkpoint(payload))
-    return write_exported(policy, out_dir, policy_metadata(config, payload, checkpoint, source_run))
+    return write_exported(policy, out_dir, policy_metadata(config, payload, checkpoint, source_mlflow_run_id))
