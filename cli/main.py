@@ -21,11 +21,22 @@ app = typer.Typer(
     help="Train, evaluate, sweep and export learned landing controllers for UAVs on wave-disturbed decks.\n\n"
     "Every command takes Hydra overrides, e.g. `wavelander train vehicle=x2 wave=60deg`.",
     no_args_is_help=True,
-    add_completion=False,
+    add_completion=True,
     pretty_exceptions_enable=False,
 )
 
-Overrides = Annotated[list[str] | None, typer.Argument(help="Hydra overrides, e.g. wave=60deg reward.sigma_theta=0.02")]
+
+def _complete_override(incomplete: str) -> list[str]:
+    """Shell completion of an override: group=option and dotted keys of the schema."""
+    from wavelander.config.completion import complete_override
+
+    return complete_override(incomplete)
+
+
+Overrides = Annotated[
+    list[str] | None,
+    typer.Argument(help="Hydra overrides, e.g. wave=60deg reward.sigma_theta=0.02", autocompletion=_complete_override),
+]
 DryRun = Annotated[bool, typer.Option("--dry-run", help="Print the composed config and exit without work.")]
 Policy = Annotated[
     Path | None,
@@ -317,5 +328,6 @@ def ui(
 
 
 def main() -> None:
-    """Console-script entry point."""
-    app()
+    """Console-script and `python -m wavelander` entry point; one program name, so that shell completion
+    (_WAVELANDER_COMPLETE) works for both."""
+    app(prog_name="wavelander")

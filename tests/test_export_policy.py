@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -10,8 +11,11 @@ import pytest
 import torch
 from rsl_rl.models import RNNModel
 from tensordict import TensorDict
+from typer.testing import CliRunner
+from wavelander.cli.main import app
 
 from wavelander.config import compose
+from wavelander.errors import CheckpointError
 from wavelander.landing.policy import OnnxModule, load_policy
 from wavelander.training.export import InferencePolicy, actor_kwargs, policy_metadata, write_exported
 
@@ -44,7 +48,8 @@ ort = pytest.importorskip("onnxruntime")
 
 @pytest.fixture(scope="module")
 def exported(trained_actor: RNNModel, tmp_path_factory: pytest.TempPathFactory) -> Path:
-    return write_exported(InferencePolicy(trained_actor), tmp_path_factory.mktemp("exported"), {"rnn_hidden_dim": 64})
+    meta = {"action_clip": 0.45, "control_dt": 0.02, "rnn_num_layers": 1, "rnn_hidden_dim": 64, "obs_size": 4}
+    return write_exported(InferencePolicy(trained_actor), tmp_path_factory.mktemp("exported"), meta)
 
 
 @pytest.mark.parametrize("batch", [1, 7, 300])
@@ -78,8 +83,6 @@ def test_the_normaliser_is_baked_in(trained_actor: RNNModel) -> None:
 
 
 def test_the_onnx_backend_flies_like_torchscript(exported: Path, tmp_path: Path) -> None:
-    meta = {"action_clip": 0.45, "control_dt": 0.02, "rnn_num_layers": 1, "rnn_hidden_dim": 64, "obs_size": 4}
-    (exported / "policy.json").write_text(json.dumps(meta))
     scripted = load_policy(str(exported), str(tmp_path))
     onnx = load_policy(str(exported), str(tmp_path), backend="onnx")
     assert isinstance(onnx.module, OnnxModule)
@@ -99,3 +102,20 @@ def test_policy_metadata_names_its_source_by_id_and_relative_paths(tmp_path: Pat
     assert meta["source_run"] == "20261213-run" and meta["source_mlflow_run_id"] == "abc123"
     assert meta["checkpoint"] == "checkpoints/best.pt"
     assert str(tmp_path) not in json.dumps(meta)
+
+
+def test_without_onnxruntime_the_onnx_backend_is_a_one_line_error(
+    exported: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setitem(sys.modules, "onnxruntime", None)
+    with pytest.raises(CheckpointError, match="onnxruntime is not installed") as raised:
+        load_policy(str(exported), str(tmp_path), backend="onnx")
+    assert "wavelander[deploy]" in raised.value.one_line()
+
+
+def test_fly_backend_is_a_validated_config_override() -> None:
+    runner = CliRunner()
+    result = runner.invoke(app, ["fly", "--backend", "onnx", "--dry-run"])
+    assert result.exit_code == 0 and "backend: onnx" in result.output
+    result = runner.invoke(app, ["fly", "--backend", "tflite", "--dry-run"])
+    assert result.exit_code != 0 and "torchscript, onnx" in result.output
