@@ -33,6 +33,22 @@ def test_exact_mcnemar_is_the_two_sided_binomial_test() -> None:
     assert mcnemar_exact(2, 12) == pytest.approx(2 * sum(math.comb(14, k) for k in range(3)) / 2**14)
 
 
+def test_scipy_gives_the_closed_form_numbers() -> None:
+    z = 1.959963984540054
+    for trials in (1, 7, 100, 1200):
+        for successes in range(0, trials + 1, max(1, trials // 40)):
+            p = successes / trials
+            denominator = 1 + z * z / trials
+            centre = (p + z * z / (2 * trials)) / denominator
+            half = z * math.sqrt(p * (1 - p) / trials + z * z / (4 * trials * trials)) / denominator
+            closed = (max(0.0, centre - half), min(1.0, centre + half))
+            assert wilson_interval(successes, trials) == pytest.approx(closed, rel=1e-12, abs=1e-15)
+    for n in range(1, 120):
+        for b in range(n + 1):
+            tail = sum(math.comb(n, k) for k in range(min(b, n - b) + 1)) / 2**n
+            assert mcnemar_exact(b, n - b) == pytest.approx(min(1.0, 2 * tail), rel=1e-12)
+
+
 def test_theta_bins_follow_the_papers_edges() -> None:
     theta = [0.05, 0.10, 0.12, 0.15, 0.2, 0.3, math.nan]
     landed = [True] * 6 + [False]

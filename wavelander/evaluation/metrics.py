@@ -3,12 +3,11 @@ per-cell summary."""
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable, Mapping
 from typing import Any
 
 import numpy as np
-from scipy.stats import binom
+from scipy.stats import binomtest
 
 BIN_EDGES = (0.10, 0.15, 0.25)
 """Upper edges (rad) of the stacked theta_td bins of the paper's figure: <= 0.10, 0.10-0.15, 0.15-0.25, > 0.25."""
@@ -16,23 +15,20 @@ BIN_LABELS = ("<= 0.10", "0.10-0.15", "0.15-0.25", "> 0.25", "no landing")
 """Labels of the bins, the last one for episodes that timed out."""
 
 
-def wilson_interval(successes: int, trials: int, z: float = 1.959963984540054) -> tuple[float, float]:
-    """Wilson score interval of a binomial proportion (95 % by default); (0, 1) when there are no trials."""
+def wilson_interval(successes: int, trials: int, confidence: float = 0.95) -> tuple[float, float]:
+    """Wilson score interval of a binomial proportion (scipy's binomtest); (0, 1) when there are no trials."""
     if trials == 0:
         return 0.0, 1.0
-    p = successes / trials
-    denominator = 1 + z * z / trials
-    centre = (p + z * z / (2 * trials)) / denominator
-    half = z * math.sqrt(p * (1 - p) / trials + z * z / (4 * trials * trials)) / denominator
-    return max(0.0, centre - half), min(1.0, centre + half)
+    interval = binomtest(successes, trials).proportion_ci(confidence_level=confidence, method="wilson")
+    return float(interval.low), float(interval.high)
 
 
 def mcnemar_exact(only_first: int, only_second: int) -> float:
-    """Two-sided exact McNemar p-value from the discordant pair counts (binomial test of b vs c at 1/2)."""
+    """Two-sided exact McNemar p-value from the discordant pair counts: the binomial test of b of b + c at 1/2."""
     n = only_first + only_second
     if n == 0:
         return 1.0
-    return float(min(1.0, 2 * binom.cdf(min(only_first, only_second), n, 0.5)))
+    return float(binomtest(only_first, n, 0.5).pvalue)
 
 
 def theta_bins(theta: Iterable[float], landed: Iterable[bool]) -> list[int]:
