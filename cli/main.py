@@ -20,12 +20,29 @@ app = typer.Typer(
     help="Train, evaluate, sweep and export learned landing controllers for UAVs on wave-disturbed decks.\n\n"
     "Every command takes Hydra overrides, e.g. `wavelander train vehicle=x2 wave=60deg`.",
     no_args_is_help=True,
-    add_completion=False,
+    add_completion=True,
     pretty_exceptions_enable=False,
 )
 
-Overrides = Annotated[list[str] | None, typer.Argument(help="Hydra overrides, e.g. wave=60deg reward.sigma_theta=0.02")]
+
+def _complete_override(incomplete: str) -> list[str]:
+    """Shell completion of an override: group=option and dotted keys of the schema."""
+    from wavelander.config.completion import complete_override
+
+    return complete_override(incomplete)
+
+
+Overrides = Annotated[
+    list[str] | None,
+    typer.Argument(help="Hydra overrides, e.g. wave=60deg reward.sigma_theta=0.02", autocompletion=_complete_override),
+]
 DryRun = Annotated[bool, typer.Option("--dry-run", help="Print the composed config and exit without work.")]
+Policy = Annotated[
+    Path | None,
+    typer.Option(
+        help="Exported policy.pt or its folder (default: the newest export under output_dir, else the shipped one)."
+    ),
+]
 
 
 def _flags(settings: dict[str, object]) -> list[str]:
@@ -62,7 +79,7 @@ def _interrupted(error: KeyboardInterrupt) -> str:
         "train": f"resume with: wavelander train resume={run_dir}",
         "evaluate": "the episodes finished so far are in its episodes.csv; re-run the command for the full grid",
         "ablate": "re-run the same command: finished cells are skipped, interrupted training resumes",
-    }.get(stage, "re-run the command")
+    }.get(str(stage), "re-run the command")
     return f"interrupted; everything finished so far is kept in {run_dir}; {how}"
 
 
@@ -78,11 +95,17 @@ def _compose(stage: str, overrides: list[str]):
 
 
 def _print_config(config) -> None:
+    """Highlighted YAML on a terminal; plain YAML, every line whole, into a pipe or a file."""
     from omegaconf import OmegaConf
     from rich.console import Console
     from rich.syntax import Syntax
 
-    Console().print(Syntax(OmegaConf.to_yaml(OmegaConf.structured(config)), "yaml"))
+    text = OmegaConf.to_yaml(OmegaConf.structured(config))
+    console = Console()
+    if console.is_terminal:
+        console.print(Syntax(text, "yaml"))
+    else:
+        sys.stdout.write(text)
 
 
 def _dispatch(stage: str, overrides: list[str], dry_run: bool, **options: Any) -> None:
@@ -125,7 +148,7 @@ def train(overrides: Overrides = None, dry_run: DryRun = False) -> None:
 def evaluate(
     overrides: Overrides = None,
     seeds: Annotated[int | None, typer.Option(min=1, help="Paired seeds per cell.")] = None,
-    policy: Annotated[Path | None, typer.Option(help="Exported policy.pt (default: newest under outputs/).")] = None,
+    policy: Policy = None,
     traces: Annotated[int | None, typer.Option(min=0, help="Write per-step traces of the first K seeds.")] = None,
     grid: Annotated[str | None, typer.Option(help="Evaluation preset to run, e.g. 'paper' for the full grid.")] = None,
     dry_run: DryRun = False,
@@ -218,16 +241,20 @@ def waves(
 def fly(
     overrides: Overrides = None,
     connect: Annotated[str | None, typer.Option(help="MAVLink connection, e.g. udpin:127.0.0.1:14540.")] = None,
-    policy: Annotated[Path | None, typer.Option(help="Exported policy.pt (default: newest under outputs/).")] = None,
+    policy: Policy = None,
     autopilot: Annotated[str | None, typer.Option(help="auto, ardupilot (GUIDED) or px4 (OFFBOARD).")] = None,
     arm: Annotated[bool | None, typer.Option("--arm/--no-arm", help="Arm the vehicle before taking over.")] = None,
     failsafe: Annotated[str | None, typer.Option(help="On stale data: climb (then hold) or hold.")] = None,
     camera: Annotated[str | None, typer.Option(help="V4L2 device or video file for the tag estimate.")] = None,
+    backend: Annotated[
+        str | None, typer.Option(help="torchscript (policy.pt) or onnx (policy.onnx through onnxruntime).")
+    ] = None,
     dry_run: DryRun = False,
 ) -> None:
     """Land a real or simulated vehicle: the exported policy as a MAVLink offboard node (velocity setpoints)."""
     settings = {"connect": connect, "policy": policy, "autopilot": autopilot, "arm": arm, "failsafe": failsafe}
-    extra = _flags({f"deploy.{key}": value for key, value in {**settings, "camera": camera}.items()})
+    settings |= {"camera": camera, "backend": backend}
+    extra = _flags({f"deploy.{key}": value for key, value in settings.items()})
     _dispatch("fly", extra + (overrides or []), dry_run)
 
 
@@ -244,11 +271,13 @@ def sim_mavlink(
     perception: Annotated[
         str | None, typer.Option(help="Tag estimate from sim 'state' or rendered 'apriltag'.")
     ] = None,
+    policy: Policy = None,
     dry_run: DryRun = False,
 ) -> None:
     """Serve our MuJoCo vehicle behind a MAVLink endpoint (MAVLink-in-the-loop, not ArduPilot or PX4 SITL)."""
     settings = {"with_node": with_node, "connect": connect, "autopilot": autopilot, "latency_s": latency, "loss": loss}
     extra = _flags({f"deploy.sim.{key}": value for key, value in {**settings, "perception": perception}.items()})
+    extra += _flags({"deploy.policy": policy})
     _dispatch("sim-mavlink", extra + (overrides or []), dry_run)
 
 
@@ -262,21 +291,25 @@ def render(
     fps: Annotated[int | None, typer.Option(min=1, help="Video frame rate (25).")] = None,
     width: Annotated[int | None, typer.Option(min=16, help="Frame width per view (320).")] = None,
     height: Annotated[int | None, typer.Option(min=16, help="Frame height per view (240).")] = None,
+    policy: Policy = None,
     dry_run: DryRun = False,
 ) -> None:
     """Write an MP4 (chase camera beside the onboard camera) of the first K episodes, logged to MLflow."""
     settings = {"episodes": episodes, "perception": perception, "fps": fps, "width": width, "height": height}
-    _dispatch("render", _flags({f"deploy.render.{k}": v for k, v in settings.items()}) + (overrides or []), dry_run)
+    extra = _flags({f"deploy.render.{k}": v for k, v in settings.items()}) + _flags({"deploy.policy": policy})
+    _dispatch("render", extra + (overrides or []), dry_run)
 
 
 @app.command("eval-perception")
 def eval_perception(
     overrides: Overrides = None,
     seeds: Annotated[int | None, typer.Option(min=1, help="Paired seeds (deploy.perception_seeds, 10).")] = None,
+    policy: Policy = None,
     dry_run: DryRun = False,
 ) -> None:
     """Fly the same paired seeds on the simulator's tag pose and on rendered AprilTag estimates, side by side."""
-    _dispatch("eval-perception", _flags({"deploy.perception_seeds": seeds}) + (overrides or []), dry_run)
+    extra = _flags({"deploy.perception_seeds": seeds, "deploy.policy": policy})
+    _dispatch("eval-perception", extra + (overrides or []), dry_run)
 
 
 @app.command()
@@ -303,5 +336,6 @@ def ui(
 
 
 def main() -> None:
-    """Console-script entry point."""
-    app()
+    """Console-script and `python -m wavelander` entry point; one program name, so that shell completion
+    (_WAVELANDER_COMPLETE) works for both."""
+    app(prog_name="wavelander")

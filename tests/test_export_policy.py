@@ -2,16 +2,22 @@
 
 from __future__ import annotations
 
+import json
+import sys
 from pathlib import Path
 
 import numpy as np
-import onnxruntime as ort
 import pytest
 import torch
 from rsl_rl.models import RNNModel
 from tensordict import TensorDict
+from typer.testing import CliRunner
+from wavelander.cli.main import app
 
-from wavelander.training.export import InferencePolicy, actor_kwargs, write_exported
+from wavelander.config import compose
+from wavelander.errors import CheckpointError
+from wavelander.landing.policy import OnnxModule, load_policy
+from wavelander.training.export import InferencePolicy, actor_kwargs, policy_metadata, write_exported
 
 ARCH = {
     "hidden_dims": [128, 64],
@@ -37,13 +43,23 @@ def trained_actor() -> RNNModel:
     return actor
 
 
-@pytest.mark.parametrize("batch", [1, 7])
-def test_torchscript_and_onnx_match_the_eager_actor(trained_actor: RNNModel, tmp_path: Path, batch: int) -> None:
-    out = write_exported(InferencePolicy(trained_actor), tmp_path, {"rnn_hidden_dim": 64})
+ort = pytest.importorskip("onnxruntime")
+
+
+@pytest.fixture(scope="module")
+def exported(trained_actor: RNNModel, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    meta = {"action_clip": 0.45, "control_dt": 0.02, "rnn_num_layers": 1, "rnn_hidden_dim": 64, "obs_size": 4}
+    return write_exported(InferencePolicy(trained_actor), tmp_path_factory.mktemp("exported"), meta)
+
+
+@pytest.mark.parametrize("batch", [1, 7, 300])
+def test_torchscript_and_onnx_match_the_eager_actor(trained_actor: RNNModel, exported: Path, batch: int) -> None:
+    out = exported
     scripted = torch.jit.load(str(out / "policy.pt"))
     session = ort.InferenceSession(str(out / "policy.onnx"))
     assert [i.name for i in session.get_inputs()] == ["obs", "h_in"]
-    assert [o.name for o in session.get_outputs()] == ["action", "h_out"]
+    assert [o.name for o in session.get_outputs()] == ["actions", "h_out"]
+    assert session.get_outputs()[0].shape[0] == session.get_inputs()[0].shape[0] == "batch"
     trained_actor.reset()
     hidden = torch.zeros(1, batch, 64)
     hidden_onnx = hidden.numpy()
@@ -64,3 +80,42 @@ def test_the_normaliser_is_baked_in(trained_actor: RNNModel) -> None:
     policy = InferencePolicy(trained_actor)
     obs = torch.tensor([[1.0, -0.2, 0.1, 0.0]])
     assert torch.allclose(policy.normalizer(obs), torch.zeros(1, 4), atol=0.1)
+
+
+def test_the_onnx_backend_flies_like_torchscript(exported: Path, tmp_path: Path) -> None:
+    scripted = load_policy(str(exported), str(tmp_path))
+    onnx = load_policy(str(exported), str(tmp_path), backend="onnx")
+    assert isinstance(onnx.module, OnnxModule)
+    obs = np.random.default_rng(1).normal(size=(300, 4))
+    scripted.reset(300)
+    onnx.reset(300)
+    for _ in range(5):
+        np.testing.assert_allclose(onnx.act(obs), scripted.act(obs), atol=1e-5)
+    rows = np.array([3, 150, 299])
+    np.testing.assert_allclose(onnx.act(obs[rows], rows), scripted.act(obs[rows], rows), atol=1e-5)
+
+
+def test_policy_metadata_names_its_source_by_id_and_relative_paths(tmp_path: Path) -> None:
+    checkpoint = tmp_path / "train" / "20261213-run" / "checkpoints" / "best.pt"
+    payload = {"iter": 3, "infos": {"architecture": ARCH, "action_clip": 0.45, "control_dt": 0.02}}
+    meta = policy_metadata(compose([]), payload, checkpoint, "abc123")
+    assert meta["source_run"] == "20261213-run" and meta["source_mlflow_run_id"] == "abc123"
+    assert meta["checkpoint"] == "checkpoints/best.pt"
+    assert str(tmp_path) not in json.dumps(meta)
+
+
+def test_without_onnxruntime_the_onnx_backend_is_a_one_line_error(
+    exported: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setitem(sys.modules, "onnxruntime", None)
+    with pytest.raises(CheckpointError, match="onnxruntime is not installed") as raised:
+        load_policy(str(exported), str(tmp_path), backend="onnx")
+    assert "wavelander[deploy]" in raised.value.one_line()
+
+
+def test_fly_backend_is_a_validated_config_override() -> None:
+    runner = CliRunner()
+    result = runner.invoke(app, ["fly", "--backend", "onnx", "--dry-run"])
+    assert result.exit_code == 0 and "backend: onnx" in result.output
+    result = runner.invoke(app, ["fly", "--backend", "tflite", "--dry-run"])
+    assert result.exit_code != 0 and "torchscript, onnx" in result.output

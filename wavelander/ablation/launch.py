@@ -32,12 +32,11 @@ def check_size(config: RootConfig, sweep: Sweep, yes: bool) -> None:
 
 def describe(config: RootConfig, sweep: Sweep, plan: dict) -> None:
     """Print the cells and what each will run (for --dry-run)."""
-    from rich.console import Console
-
     from wavelander.config.compose import compose
     from wavelander.runtime.registry import stage_overrides
+    from wavelander.runtime.terminal import make_console
 
-    console = Console()
+    console = make_console()
     waves = plan["waves"]
     console.print(f"{len(sweep.cells)} cell(s); fixed: {' '.join(sweep.fixed) or '(none)'}")
     for cell, planned in zip(sweep.cells, plan["cells"], strict=True):

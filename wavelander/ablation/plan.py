@@ -54,7 +54,7 @@ def eval_overrides(plan: dict[str, Any], policy: str | Path) -> list[str]:
 
 def identity(train_config: RootConfig, evaluation: dict[str, Any]) -> str:
     """12 hex digits of a hash of the resolved training config and the evaluation plan."""
-    resolved = OmegaConf.to_container(OmegaConf.structured(train_config), resolve=True)
+    resolved: Any = OmegaConf.to_container(OmegaConf.structured(train_config), resolve=True)
     for key in PLACEMENT:
         resolved.pop(key, None)
     for group, key in HOW:

@@ -354,34 +354,38 @@ class MavlinkEndpoint:
     def serve(self, stop: threading.Event | None = None, linger_s: float = 1.0) -> EndpointReport:
         """Run in real time: wait (at most duration_s) for a client, then serve until duration_s on its clock,
         `stop`, or linger_s after the vehicle is disarmed on the pad."""
-        if self.perception is not None:
-            self.measure = self.perception()
-        boot = time.monotonic()
-        while True:
-            self._now = now = time.monotonic() - boot
-            t = self.clock(now)
-            waited = now if self.clock_start is None else t
-            if (stop is not None and stop.is_set()) or waited > self.cfg.duration_s:
-                break
-            if self.disarmed_at is not None and t - self.disarmed_at > linger_s:
-                break
-            while (msg := self.conn.recv_match(blocking=False)) is not None:
-                if msg.get_type() == "BAD_DATA":
-                    continue
-                if self.clock_start is None:
-                    self.clock_start = now
-                    self.report.client_at = now
-                self._later(now, "in", msg)
-            self._deliver(now)
-            if self.clock_start is not None:
-                self._fly(self.clock(now))
-            self._publish(now)
-            time.sleep(0.0005)
+        try:
+            if self.perception is not None:
+                self.measure = self.perception()
+            boot = time.monotonic()
+            while True:
+                self._now = now = time.monotonic() - boot
+                t = self.clock(now)
+                waited = now if self.clock_start is None else t
+                if (stop is not None and stop.is_set()) or waited > self.cfg.duration_s:
+                    break
+                if self.disarmed_at is not None and t - self.disarmed_at > linger_s:
+                    break
+                while (msg := self.conn.recv_match(blocking=False)) is not None:
+                    if msg.get_type() == "BAD_DATA":
+                        continue
+                    if self.clock_start is None:
+                        self.clock_start = now
+                        self.report.client_at = now
+                    self._later(now, "in", msg)
+                self._deliver(now)
+                if self.clock_start is not None:
+                    self._fly(self.clock(now))
+                self._publish(now)
+                time.sleep(0.0005)
+        finally:
+            # The renderer's GL context belongs to this thread and must be freed here, before the interpreter's
+            # teardown terminates the EGL display.
+            close = getattr(self.measure, "close", None)
+            if close is not None:
+                close()
+            self.conn.close()
         self.report.touchdown = self.plant.touchdown
-        close = getattr(self.measure, "close", None)
-        if close is not None:
-            close()
-        self.conn.close()
         return self.report
 
 

@@ -30,6 +30,14 @@ class RenderedTag:
         self.scene.show(position, rotation, *plant.pad())
         return self.detector.measure(self.scene.onboard_gray())
 
+    def __enter__(self) -> RenderedTag:
+        """Use as a context manager, so that the renderer is released on every path."""
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        """Release the renderer."""
+        self.close()
+
     def close(self) -> None:
         """Release the renderer and its GL context."""
         self.scene.close()
@@ -92,6 +100,11 @@ def sim_mavlink(
     for key, value in options.items():
         if value is not None:
             setattr(config.deploy.sim, key, value)
+    commander = None
+    if with_node:
+        from wavelander.deploy.commander import build_commander
+
+        commander = build_commander(config, ctx.console.print)  # a bad policy fails before any socket, thread or GL
     endpoint = build_endpoint(config)
     ctx.console.print(
         f"MAVLink-in-the-loop against wavelander's own {config.vehicle.name} model (not ArduPilot/PX4 SITL), "
@@ -104,14 +117,18 @@ def sim_mavlink(
         stop = threading.Event()
         thread = threading.Thread(target=lambda: holder.update(report=endpoint.serve(stop)), daemon=True)
         thread.start()
-        node = build_node(config, ctx.console.print)
+        # The serving thread is stopped and joined on every path: a thread still stepping MuJoCo or rendering
+        # while the interpreter exits crashes it (EGL's atexit handler terminates the display under it).
         try:
-            write_flight(node.fly(), ctx)
+            node = build_node(config, ctx.console.print, commander)
+            try:
+                write_flight(node.fly(), ctx)
+            finally:
+                node.link.close()
+                thread.join(timeout=2.0 if endpoint.plant.touchdown else 0.0)  # it lingers 1 s after the disarm
         finally:
-            node.link.close()
-            thread.join(timeout=2.0 if endpoint.plant.touchdown else 0.0)  # it lingers 1 s after the disarm
             stop.set()
-            thread.join(timeout=5.0)
+            thread.join()  # the serving loop sees `stop` within one pass and frees its GL context itself
         report = holder["report"]
     else:
         report = endpoint.serve()

@@ -157,8 +157,8 @@ def run_grid(
                     raise
     wall = time.perf_counter() - started
     rows.sort(key=_sort_key)
-    with atomic.atomic_open(path, newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=EPISODE_FIELDS)
+    with atomic.atomic_open(path, newline="") as out:
+        writer = csv.DictWriter(out, fieldnames=EPISODE_FIELDS)
         writer.writeheader()
         writer.writerows({k: _csv_value(v) for k, v in row.items()} for row in rows)
     return rows, traces, wall

@@ -8,6 +8,7 @@ control_dt, rnn_num_layers, rnn_hidden_dim and obs_size.
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +16,7 @@ import torch
 
 from wavelander.errors import CheckpointError
 from wavelander.landing.observation import OBSERVATION_NAMES, OBSERVATION_SIZE
+from wavelander.policies import SHIPPED, shipped_policy
 
 CHUNK = 128
 """Rows per policy call: inference always runs on [CHUNK, 4] blocks so that a row's action never depends on how
@@ -27,28 +29,74 @@ PROBE_STEPS = 8
 """Control steps of the load-time probe (so that the recurrent state is exercised too)."""
 
 
+@dataclass(frozen=True)
+class PolicyChoice:
+    """The policy.pt a stage flies and why that one: given, the newest export, or the shipped policy."""
+
+    path: Path
+    origin: str
+
+    def line(self) -> str:
+        """One line for the terminal: which policy, and why."""
+        return f"policy: {self.path} ({self.origin})"
+
+
+def choose_policy(path: str | None, output_dir: str) -> PolicyChoice:
+    """The policy to fly, in this order: `path` (a file, or a folder holding policy.pt or exported/policy.pt),
+    else the newest exported policy under output_dir, else the shipped one."""
+    if path is not None:
+        candidate = Path(path)
+        for option in (candidate, candidate / "policy.pt", candidate / "exported" / "policy.pt"):
+            if option.is_file():
+                shipped = option.resolve().parent.parent == SHIPPED
+                return PolicyChoice(option, "the shipped policy" if shipped else "as given")
+        raise CheckpointError(f"policy file not found: {path}", fix="pass --policy PATH/TO/exported/policy.pt")
+    found = sorted(Path(output_dir).glob("**/exported/policy.pt"), key=lambda p: p.stat().st_mtime)
+    if found:
+        return PolicyChoice(found[-1], f"the newest export under {output_dir}/; --policy picks another")
+    return PolicyChoice(
+        shipped_policy(), f"no export under {output_dir}/, so the shipped policy; --policy picks another"
+    )
+
+
 def find_policy(path: str | None, output_dir: str) -> Path:
-    """The policy.pt to load: `path` (a file or a folder holding policy.pt or exported/policy.pt), or the newest
-    exported policy under output_dir."""
-    if path is None:
-        found = sorted(Path(output_dir).glob("**/exported/policy.pt"), key=lambda p: p.stat().st_mtime)
-        if not found:
+    """The policy.pt that `choose_policy` picks."""
+    return choose_policy(path, output_dir).path
+
+
+BACKENDS = ("torchscript", "onnx")
+"""How an exported policy runs: policy.pt through TorchScript, or policy.onnx through onnxruntime (no TorchScript
+needed on a companion computer)."""
+
+
+class OnnxModule:
+    """policy.onnx through onnxruntime, called like the TorchScript module: (obs, hidden) -> (action, hidden)."""
+
+    def __init__(self, path: Path) -> None:
+        try:
+            import onnxruntime
+        except ImportError:
             raise CheckpointError(
-                f"no exported policy under {output_dir}/",
-                fix="train one (wavelander train) or pass --policy PATH/TO/policy.pt",
-            )
-        return found[-1]
-    candidate = Path(path)
-    for option in (candidate, candidate / "policy.pt", candidate / "exported" / "policy.pt"):
-        if option.is_file():
-            return option
-    raise CheckpointError(f"policy file not found: {path}", fix="pass --policy PATH/TO/exported/policy.pt")
+                "onnxruntime is not installed", fix="pip install 'wavelander[deploy]' (or pip install onnxruntime)"
+            ) from None
+        self.session = onnxruntime.InferenceSession(str(path), providers=["CPUExecutionProvider"])
+        self.inputs = [i.name for i in self.session.get_inputs()]
+
+    def __call__(self, obs: torch.Tensor, hidden: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """(raw action [B, 1], next hidden) from onnxruntime, as the TorchScript module returns them."""
+        feeds = (np.ascontiguousarray(obs.numpy()), np.ascontiguousarray(hidden.numpy()))
+        action, hidden_out = self.session.run(None, dict(zip(self.inputs, feeds, strict=True)))
+        return torch.from_numpy(action), torch.from_numpy(hidden_out)
+
+    def eval(self) -> OnnxModule:
+        """Nothing to switch: an ONNX graph has no training mode (the TorchScript module's interface)."""
+        return self
 
 
 class ExportedPolicy:
     """A loaded policy with one GRU hidden state per episode row."""
 
-    def __init__(self, module: torch.jit.ScriptModule, meta: dict, path: Path) -> None:
+    def __init__(self, module: torch.jit.ScriptModule | OnnxModule, meta: dict, path: Path) -> None:
         self.module = module
         self.meta = meta
         self.path = path
@@ -99,8 +147,9 @@ class ExportedPolicy:
         return np.clip(out, -self.action_clip, self.action_clip)
 
 
-def load_policy(path: str | None, output_dir: str) -> ExportedPolicy:
-    """Find, load and validate an exported policy; every failure is a one-line CheckpointError."""
+def load_policy(path: str | None, output_dir: str, backend: str = "torchscript") -> ExportedPolicy:
+    """Find, load and validate an exported policy (its policy.pt, or with backend='onnx' the policy.onnx beside
+    it); every failure is a one-line CheckpointError."""
     file = find_policy(path, output_dir)
     meta_file = file.with_name("policy.json")
     if not meta_file.is_file():
@@ -131,12 +180,20 @@ def load_policy(path: str | None, output_dir: str) -> ExportedPolicy:
             f"{OBSERVATION_SIZE} {list(OBSERVATION_NAMES)}",
             fix="export a policy trained on the [h, hdot, tilt, tilt_rate] observation",
         )
+    if backend not in BACKENDS:
+        raise CheckpointError(f"unknown policy backend '{backend}'", fix=f"use one of: {', '.join(BACKENDS)}")
+    if backend == "onnx":
+        file = file.with_name("policy.onnx")
+        if not file.is_file():
+            raise CheckpointError(f"{file} is missing", fix="re-export the policy (wavelander export)")
     try:
-        module = torch.jit.load(str(file), map_location="cpu")
-    except Exception as error:  # torch raises RuntimeError, ValueError or pickle errors for a damaged archive
+        module = OnnxModule(file) if backend == "onnx" else torch.jit.load(str(file), map_location="cpu")
+    except CheckpointError:
+        raise
+    except Exception as error:  # torch and onnxruntime raise RuntimeError, ValueError or pickle errors
         first = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
         raise CheckpointError(
-            f"{file} is not a loadable TorchScript policy ({first[:120]})", fix="re-export the policy"
+            f"{file} is not a loadable {backend} policy ({first[:120]})", fix="re-export the policy"
         ) from None
     module.eval()
     policy = ExportedPolicy(module, meta, file)

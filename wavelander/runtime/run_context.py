@@ -27,6 +27,7 @@ from wavelander import atomic
 from wavelander.config.root import RootConfig
 from wavelander.errors import ConfigError, TrackingError
 from wavelander.runtime.provenance import provenance
+from wavelander.runtime.terminal import make_console
 from wavelander.runtime.tracking import PENDING_FILE, Tracker, resolve_uri
 
 
@@ -220,7 +221,7 @@ def run_context(
         config=config,
         run_dir=run_dir,
         device=device,
-        console=console or Console(stderr=True),
+        console=console or make_console(stderr=True),
         tracker=tracker,
         overrides=list(overrides),
     )
@@ -230,8 +231,8 @@ def run_context(
     except KeyboardInterrupt as error:
         _write_status(run_dir, "KILLED", "terminated" if isinstance(error, Terminated) else "interrupted")
         tracker.end("KILLED")
-        error.run_dir = run_dir
-        error.stage = stage
+        error.run_dir = run_dir  # type: ignore[attr-defined]  # read by the CLI's interrupt message
+        error.stage = stage  # type: ignore[attr-defined]
         raise
     except BaseException as error:
         _write_status(run_dir, "FAILED", f"{type(error).__name__}: {error}")

@@ -103,6 +103,7 @@ class Tracker:
     def _open(self) -> None:
         from mlflow.tracking import MlflowClient
 
+        assert self._opening is not None, "_open follows start()"
         experiment, run_name, tags = self._opening
         with store_lock(self.uri):
             self._client = MlflowClient(tracking_uri=self.uri)

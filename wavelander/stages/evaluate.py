@@ -3,6 +3,7 @@ figures and MLflow logs."""
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 from wavelander import atomic
@@ -10,20 +11,22 @@ from wavelander.config import RootConfig
 from wavelander.evaluation import figures
 from wavelander.evaluation.grid import cell_configs, run_grid, summarise, table_markdown, write_traces
 from wavelander.evaluation.strategies import STRATEGIES
-from wavelander.landing.policy import find_policy
+from wavelander.landing.policy import choose_policy
 from wavelander.runtime.run_context import RunContext
+from wavelander.runtime.terminal import print_markdown
 
 
 def run(config: RootConfig, ctx: RunContext) -> None:
     """The `evaluate` stage: run the grid into ctx.run_dir, then log the summary and the folder to MLflow."""
+    policy = None
+    if any(STRATEGIES[s].needs_policy for s in config.eval.strategies if s in STRATEGIES):
+        choice = choose_policy(config.eval.policy, config.output_dir)
+        ctx.console.print(choice.line())
+        policy = str(choice.path)
+        config = dataclasses.replace(config, eval=dataclasses.replace(config.eval, policy=policy))
     vehicles, waves = cell_configs(config, list(getattr(ctx, "overrides", [])))
     out = Path(ctx.run_dir)
     rows, traces, wall = run_grid(config, vehicles, waves, out, ctx.console)
-    policy = (
-        str(find_policy(config.eval.policy, config.output_dir))
-        if any(STRATEGIES[s].needs_policy for s in config.eval.strategies)
-        else None
-    )
     wave_names = [w.name for w in waves]
     vehicle_names = [v.name for v in vehicles]
     cells = summarise(rows, config)
@@ -61,7 +64,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
             shown[: max(1, min(3, len(shown)))], config.eval.success_threshold, out / "policy_behaviour.png"
         )
     ctx.console.print(f"[bold]eval[/] {len(rows)} episodes in {wall:.1f} s ({simulated / max(wall, 1e-9):.0f} sim-s/s)")
-    ctx.console.print((out / "table.md").read_text())
+    print_markdown(ctx.console, (out / "table.md").read_text())
     metrics: dict[str, float] = {"wall_s": wall, "sim_s_per_wall_s": speed or 0.0}
     for cell in cells:
         prefix = f"{cell['vehicle']}.{cell['wave']}.{cell['strategy']}"

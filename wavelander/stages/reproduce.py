@@ -19,6 +19,7 @@ from wavelander.evaluation.reproduction import (
 )
 from wavelander.policies import shipped_policy
 from wavelander.runtime.run_context import RunContext
+from wavelander.runtime.terminal import print_markdown
 from wavelander.stages import evaluate
 
 
@@ -52,13 +53,13 @@ def run(config: RootConfig, ctx: RunContext) -> None:
         for name in EXTENDED_DISTURBANCES:
             sections.append(extended_markdown(disturbed_summary(config, ctx, name), f"## disturbance={name}"))
         atomic.write_text(ctx.run_dir / "extended.md", "\n".join(sections))
-        ctx.console.print((ctx.run_dir / "extended.md").read_text())
+        print_markdown(ctx.console, (ctx.run_dir / "extended.md").read_text())
         ctx.log_artifact(ctx.run_dir / "extended.md")
         return
     rows = comparison(summary)
     atomic.write_json(ctx.run_dir / "reproduction.json", rows)
     atomic.write_text(ctx.run_dir / "reproduction.md", reproduction_markdown(rows, summary, policy))
-    ctx.console.print((ctx.run_dir / "reproduction.md").read_text())
+    print_markdown(ctx.console, (ctx.run_dir / "reproduction.md").read_text())
     ctx.log_metrics({f"{r['vehicle']}.{r['wave']}.margin": r["margin"] for r in rows})
     ctx.log_artifact(ctx.run_dir / "reproduction.md")
     ctx.log_artifact(ctx.run_dir / "reproduction.json")
