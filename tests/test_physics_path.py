@@ -24,7 +24,8 @@ def test_the_opened_position_loop_passes_the_velocity_setpoint_through_exactly()
     gains = velocity_loop_gains(compose([]).vehicle)
     rng = np.random.default_rng(0)
     error, rate, integral, setpoint = (rng.normal(size=(5, 2)) for _ in range(4))
-    np.testing.assert_array_equal(lateral_velocity_reference(error, rate, integral, setpoint, gains), setpoint)
+    velocity, _ = lateral_velocity_reference(error, rate, integral, setpoint, gains)
+    np.testing.assert_array_equal(velocity, setpoint)
 
 
 def test_one_seed_lands_alike_through_eval_and_through_the_deploy_plant(tmp_path: Path) -> None:
