@@ -1,4 +1,9 @@
-"""The sweep's answer: success per vehicle x bound with Wilson intervals and a paired test against cell 0."""
+"""The sweep's answer: success per vehicle x bound with Wilson intervals and a paired test against cell 0.
+
+With several training seeds per cell the episodes are not independent (those of one trained policy share its
+quality), so the pooled Wilson interval is too narrow: beside it the report gives a cluster bootstrap over the
+training seeds and each seed's own success range. The McNemar p-values are also given adjusted across every
+comparison of the sweep (Benjamini-Hochberg), since a sweep makes many comparisons at once."""
 
 from __future__ import annotations
 
@@ -7,11 +12,32 @@ import json
 from pathlib import Path
 from typing import Any
 
-from rich.table import Table
+import numpy as np
+from scipy.stats import bootstrap, false_discovery_control
 
 from wavelander.ablation.cell import read_result
 from wavelander.evaluation.metrics import mcnemar_exact, wilson_interval
 from wavelander.runtime.run_context import RunContext
+from wavelander.runtime.terminal import print_markdown
+
+BOOTSTRAP_RESAMPLES = 9999
+"""Resamples of the cluster bootstrap (seeded, so a report is reproducible)."""
+
+
+def seed_bootstrap(rates: list[float], confidence: float = 0.95) -> tuple[float, float]:
+    """Percentile cluster-bootstrap interval of the mean success over training seeds, each seed's success rate
+    one cluster (equal episodes per seed, so their mean is the pooled rate)."""
+    if len(set(rates)) < 2:
+        return float(np.mean(rates)), float(np.mean(rates))
+    result = bootstrap(
+        (np.asarray(rates, dtype=float),),
+        np.mean,
+        n_resamples=BOOTSTRAP_RESAMPLES,
+        confidence_level=confidence,
+        method="percentile",
+        rng=np.random.default_rng(0),
+    )
+    return float(result.confidence_interval.low), float(result.confidence_interval.high)
 
 
 def _episodes(result: dict[str, Any]) -> dict[tuple[str, str, int, int], tuple[bool, float]]:
@@ -57,19 +83,34 @@ def cell_rows(plan: dict[str, Any], sweep_dir: Path) -> list[dict[str, Any]]:
                 row[f"{prefix} ci_high"] = high
                 row[f"{prefix} mean_theta_td"] = sum(landed) / len(landed) if landed else float("nan")
                 row[f"{prefix} mcnemar_p"] = mcnemar_exact(only_this, only_reference) if paired else float("nan")
+                train_seeds = sorted({k[2] for k in keys})
+                if len(train_seeds) > 1:
+                    rates = [float(np.mean([eps[k][0] for k in keys if k[2] == s])) for s in train_seeds]
+                    row[f"{prefix} boot_low"], row[f"{prefix} boot_high"] = seed_bootstrap(rates)
+                    row[f"{prefix} seed_min"], row[f"{prefix} seed_max"] = min(rates), max(rates)
         rows.append(row)
+    _adjust_p_values(rows)
     return rows
 
 
-def _plot(rows: list[dict[str, Any]], plan: dict[str, Any], path: Path) -> None:
-    import matplotlib
+def _adjust_p_values(rows: list[dict[str, Any]]) -> None:
+    """`<vehicle>/<wave> mcnemar_q`: the p-values of every comparison with cell 0 adjusted together
+    (Benjamini-Hochberg false discovery rate)."""
+    tested = [(row, key) for row in rows[1:] for key in row if key.endswith(" mcnemar_p") and row[key] == row[key]]
+    if not tested:
+        return
+    adjusted = false_discovery_control([row[key] for row, key in tested], method="bh")
+    for (row, key), q in zip(tested, adjusted, strict=True):
+        row[key.removesuffix("_p") + "_q"] = float(q)
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+
+def _plot(rows: list[dict[str, Any]], plan: dict[str, Any], path: Path) -> None:
+    from matplotlib.figure import Figure
 
     cells = [f"{r['cell']}: {r['overrides']}" for r in rows]
     columns = [f"{v}/{w}" for v in plan["vehicles"] for w in plan["waves"]]
-    figure, axis = plt.subplots(figsize=(max(6, 1.6 * len(columns) * max(1, len(rows)) / 2), 4))
+    figure = Figure(figsize=(max(6, 1.6 * len(columns) * max(1, len(rows)) / 2), 4))
+    axis = figure.add_subplot()
     width = 0.8 / max(1, len(rows))
     for i, (row, label) in enumerate(zip(rows, cells, strict=True)):
         xs, ys, errors = [], [], [[], []]
@@ -87,11 +128,25 @@ def _plot(rows: list[dict[str, Any]], plan: dict[str, Any], path: Path) -> None:
     axis.grid(axis="y", alpha=0.3)
     figure.tight_layout()
     figure.savefig(path, dpi=110)
-    plt.close(figure)
+
+
+def _entry(row: dict[str, Any], cell: str) -> str:
+    """One table entry: success [Wilson], the cluster bootstrap and seed range if any, p and q."""
+
+    def pct(key: str) -> str:
+        return f"{100 * row[f'{cell} {key}']:.0f}"
+
+    text = f"{pct('success')}% [{pct('ci_low')}, {pct('ci_high')}]"
+    if f"{cell} boot_low" in row:
+        text += f" boot [{pct('boot_low')}, {pct('boot_high')}] seeds {pct('seed_min')}-{pct('seed_max')}"
+    text += f" p={row[f'{cell} mcnemar_p']:.2g}"
+    if f"{cell} mcnemar_q" in row:
+        text += f" q={row[f'{cell} mcnemar_q']:.2g}"
+    return text
 
 
 def write_report(ctx: RunContext, plan: dict[str, Any]) -> list[dict[str, Any]]:
-    """Write ablation.csv, ablation.md and ablation.png to the sweep folder, log them, print a Rich table."""
+    """Write ablation.csv, ablation.md and ablation.png to the sweep folder, log them, print the table."""
     rows = cell_rows(plan, ctx.run_dir)
     columns = list(dict.fromkeys(k for row in rows for k in row))
     with open(ctx.run_dir / "ablation.csv", "w", newline="") as handle:
@@ -104,30 +159,25 @@ def write_report(ctx: RunContext, plan: dict[str, Any]) -> list[dict[str, Any]]:
         f"# Ablation over {', '.join(plan['swept_keys'])}",
         "",
         f"Fixed: {' '.join(plan['fixed']) or '(none)'}; {plan['seeds']} paired seeds x {plan['train_seeds']} "
-        "training seed(s) per cell; success = touchdown with theta_td <= 0.10 rad; p = exact McNemar vs cell 0.",
+        "training seed(s) per cell; success = touchdown with theta_td <= 0.10 rad; [Wilson 95 %]; p = exact "
+        "McNemar vs cell 0, q = p adjusted across the sweep (Benjamini-Hochberg); with several training seeds, "
+        "boot = cluster bootstrap 95 % over training seeds and seeds = the range of the seeds' own rates.",
         "",
         "| cell | overrides | status | " + " | ".join(cells) + " |",
         "|---|---|---|" + "---|" * len(cells),
     ]
-    table = Table(title=f"ablation: {', '.join(plan['swept_keys'])}")
-    for name in ["cell", "overrides", "status", *cells]:
-        table.add_column(name)
     for row in rows:
         entries = []
         for cell in cells:
             if f"{cell} success" in row:
-                entries.append(
-                    f"{100 * row[f'{cell} success']:.0f}% [{100 * row[f'{cell} ci_low']:.0f}, "
-                    f"{100 * row[f'{cell} ci_high']:.0f}] p={row[f'{cell} mcnemar_p']:.2g}"
-                )
+                entries.append(_entry(row, cell))
             else:
                 entries.append("-")
         lines.append(f"| {row['cell']} | {row['overrides']} | {row['status']} | " + " | ".join(entries) + " |")
-        table.add_row(str(row["cell"]), row["overrides"], row["status"], *entries)
     (ctx.run_dir / "ablation.md").write_text("\n".join(lines) + "\n")
     _plot(rows, plan, ctx.run_dir / "ablation.png")
     (ctx.run_dir / "ablation.json").write_text(json.dumps(rows, indent=2))
-    ctx.console.print(table)
+    print_markdown(ctx.console, "\n".join(lines) + "\n")
     failed = [r for r in rows if r["status"] != "FINISHED"]
     if failed:
         ctx.console.print(f"{len(failed)} cell(s) did not finish; re-run the same command to redo them")

@@ -1,4 +1,7 @@
-"""The evaluation's figures: stacked theta_td bins, theta_td CDFs per cell, and the policy-behaviour traces."""
+"""The evaluation's figures: stacked theta_td bins, theta_td CDFs per cell, and the policy-behaviour traces.
+
+Drawn on matplotlib Figure objects (no pyplot, no global backend switch): pyplot's state is not thread-safe, and
+figures are drawn while evaluation threads run."""
 
 from __future__ import annotations
 
@@ -7,20 +10,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from matplotlib.figure import Figure
 
 from wavelander.evaluation.metrics import BIN_LABELS
 from wavelander.evaluation.strategies import DISPLAY_NAMES
 
 BIN_COLOURS = ("#2a9d8f", "#8ecae6", "#f4a261", "#e76f51", "#9e9e9e")
-
-
-def _pyplot() -> Any:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def label(strategy: str, vehicle: str) -> str:
@@ -30,9 +25,9 @@ def label(strategy: str, vehicle: str) -> str:
 
 def stacked_bins(cells: Sequence[Mapping[str, Any]], waves: Sequence[str], path: Path) -> None:
     """Paper's stacked-bar figure: per wave, one bar per (strategy, vehicle), stacked by theta_td bin (%)."""
-    plt = _pyplot()
     pairs = sorted({(c["strategy"], c["vehicle"]) for c in cells}, key=lambda p: (p[0] != "constant", p))
-    figure, axis = plt.subplots(figsize=(max(6.0, 0.55 * len(pairs) * len(waves) + 2), 4.2))
+    figure = Figure(figsize=(max(6.0, 0.55 * len(pairs) * len(waves) + 2), 4.2))
+    axis = figure.add_subplot()
     ticks, names = [], []
     for w, wave in enumerate(waves):
         for p, (strategy, vehicle) in enumerate(pairs):
@@ -64,14 +59,13 @@ def stacked_bins(cells: Sequence[Mapping[str, Any]], waves: Sequence[str], path:
     axis.legend(fontsize=7, ncol=3, loc="upper center", bbox_to_anchor=(0.5, -0.35))
     figure.tight_layout()
     figure.savefig(path, dpi=150)
-    plt.close(figure)
 
 
 def cdf(rows: Sequence[Mapping[str, Any]], waves: Sequence[str], threshold: float, path: Path) -> None:
     """theta_td CDF per wave, one curve per (strategy, vehicle); no-landing episodes never enter (the curve
     tops out at the landed fraction)."""
-    plt = _pyplot()
-    figure, axes = plt.subplots(1, len(waves), figsize=(4.2 * len(waves), 3.6), squeeze=False, sharey=True)
+    figure = Figure(figsize=(4.2 * len(waves), 3.6))
+    axes = figure.subplots(1, len(waves), squeeze=False, sharey=True)
     pairs = sorted({(r["strategy"], r["vehicle"]) for r in rows})
     for axis, wave in zip(axes[0], waves, strict=True):
         for strategy, vehicle in pairs:
@@ -96,13 +90,12 @@ def cdf(rows: Sequence[Mapping[str, Any]], waves: Sequence[str], threshold: floa
     axes[0][-1].legend(fontsize=7)
     figure.tight_layout()
     figure.savefig(path, dpi=150)
-    plt.close(figure)
 
 
 def policy_behaviour(traces: Sequence[Any], threshold: float, path: Path) -> None:
     """Paper's policy-behaviour figure: h and v_ref over time per traced episode, safe-tilt intervals shaded."""
-    plt = _pyplot()
-    figure, axes = plt.subplots(len(traces), 1, figsize=(8, 2.3 * len(traces)), squeeze=False, sharex=True)
+    figure = Figure(figsize=(8, 2.3 * len(traces)))
+    axes = figure.subplots(len(traces), 1, squeeze=False, sharex=True)
     for axis, trace in zip(axes[:, 0], traces, strict=True):
         c = {k: np.asarray(v) for k, v in trace.columns.items()}
         safe = c["tilt"] <= threshold
@@ -128,4 +121,3 @@ def policy_behaviour(traces: Sequence[Any], threshold: float, path: Path) -> Non
     axes[-1, 0].set_xlabel("t (s)")
     figure.tight_layout()
     figure.savefig(path, dpi=150)
-    plt.close(figure)

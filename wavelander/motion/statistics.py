@@ -36,10 +36,7 @@ def sample_trajectories(config: RootConfig, seeds: int, duration_s: float) -> Wa
 
 def plot_trajectories(trajectory: WaveTrajectory, title: str, path: str, calm_tilt: float, shown: int = 4) -> None:
     """Heave, roll, pitch and tilt over time of the first few realisations, calm band shaded on the tilt."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from matplotlib.figure import Figure
 
     time = np.arange(trajectory.pose.shape[1]) * trajectory.dt
     tilt = np.sqrt(trajectory.pose[..., 1] ** 2 + trajectory.pose[..., 2] ** 2)
@@ -49,7 +46,8 @@ def plot_trajectories(trajectory: WaveTrajectory, title: str, path: str, calm_ti
         ("pitch (deg)", np.degrees(trajectory.pose[..., 2])),
         ("tilt (deg)", np.degrees(tilt)),
     ]
-    figure, axes = plt.subplots(4, 1, figsize=(9, 8), sharex=True)
+    figure = Figure(figsize=(9, 8))
+    axes = figure.subplots(4, 1, sharex=True)
     for axis, (label, values) in zip(axes, series, strict=True):
         for i in range(min(shown, values.shape[0])):
             axis.plot(time, values[i], linewidth=0.8, label=f"seed {i}")
@@ -61,4 +59,3 @@ def plot_trajectories(trajectory: WaveTrajectory, title: str, path: str, calm_ti
     figure.suptitle(title)
     figure.tight_layout()
     figure.savefig(path, dpi=110)
-    plt.close(figure)
