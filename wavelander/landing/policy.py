@@ -174,8 +174,9 @@ def load_policy(path: str | None, output_dir: str, backend: str = "torchscript")
         raise
     except Exception as error:  # torch and onnxruntime raise RuntimeError, ValueError or pickle errors
         first = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
+        kind = "ONNX" if backend == "onnx" else "TorchScript"
         raise CheckpointError(
-            f"{file} is not a loadable {backend} policy ({first[:120]})", fix="re-export the policy"
+            f"{file} is not a loadable {kind} policy ({first[:120]})", fix="re-export the policy"
         ) from None
     module.eval()
     policy = ExportedPolicy(module, meta, file)
