@@ -11,7 +11,7 @@ from wavelander.config import RootConfig
 from wavelander.evaluation import figures
 from wavelander.evaluation.grid import cell_configs, run_grid, summarise, table_markdown, write_traces
 from wavelander.evaluation.strategies import STRATEGIES
-from wavelander.landing.policy import choose_policy
+from wavelander.landing.policy import choose_policy, load_policy
 from wavelander.runtime.run_context import RunContext
 from wavelander.runtime.terminal import print_markdown
 
@@ -21,6 +21,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
     policy = None
     if any(STRATEGIES[s].needs_policy for s in config.eval.strategies if s in STRATEGIES):
         choice = choose_policy(config.eval.policy, config.output_dir)
+        load_policy(str(choice.path), config.output_dir)  # a broken policy is its one-line error, before anything
         ctx.console.print(choice.line())
         policy = str(choice.path)
         config = dataclasses.replace(config, eval=dataclasses.replace(config.eval, policy=policy))
