@@ -11,16 +11,13 @@ from __future__ import annotations
 
 import contextlib
 import csv
-import io
-import json
-import os
 import shutil
 import time
-from pathlib import Path
 from typing import Any
 
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
+from wavelander import atomic
 from wavelander.config.compose import compose
 from wavelander.config.root import RootConfig
 from wavelander.runtime.run_context import RunContext
@@ -134,8 +131,11 @@ class Trainer:
             self.runner.save(str(self.checkpoint_dir / BEST))
         entry = {"iteration": iteration, "wall_time_s": time.monotonic() - self.started, **metrics, **self.baselines}
         self.history.append(entry)
-        _write_atomic(self.ctx.run_dir / "validation.json", json.dumps(self.history, indent=2))
-        _write_atomic(self.ctx.run_dir / "validation.csv", _csv(self.history))
+        atomic.write_json(self.ctx.run_dir / "validation.json", self.history)
+        with atomic.atomic_open(self.ctx.run_dir / "validation.csv", newline="") as handle:
+            table = csv.DictWriter(handle, fieldnames=list(self.history[0]), lineterminator="\n")
+            table.writeheader()
+            table.writerows({key: round(value, 4) for key, value in row.items()} for row in self.history)
         return metrics
 
     def on_iteration(self, summary: dict[str, Any]) -> None:
@@ -198,22 +198,6 @@ def bounds_at(trainer: Trainer, iteration: int) -> dict[str, dict[str, float]]:
         }
         for name in trainer.bounds
     }
-
-
-def _write_atomic(path: Path, text: str) -> None:
-    """Replace path's content in one step, so that a reader never sees half a file."""
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
-
-
-def _csv(rows: list[dict[str, float]]) -> str:
-    """The validation rounds as CSV, one row per round."""
-    out = io.StringIO()
-    table = csv.DictWriter(out, fieldnames=list(rows[0]), lineterminator="\n")
-    table.writeheader()
-    table.writerows({key: round(value, 4) for key, value in row.items()} for row in rows)
-    return out.getvalue()
 
 
 def progress_bar(ctx: RunContext) -> Progress:
