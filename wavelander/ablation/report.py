@@ -18,7 +18,7 @@ from wavelander import atomic
 from wavelander.ablation.cell import read_result
 from wavelander.evaluation.metrics import mcnemar_exact, wilson_interval
 from wavelander.runtime.run_context import RunContext
-from wavelander.runtime.terminal import print_markdown
+from wavelander.runtime.terminal import markdown_table, print_markdown
 
 BOOTSTRAP_RESAMPLES = 9999
 """Resamples of the cluster bootstrap (seeded, so a report is reproducible)."""
@@ -165,21 +165,21 @@ def write_report(ctx: RunContext, plan: dict[str, Any]) -> list[dict[str, Any]]:
         "McNemar vs cell 0, q = p adjusted across the sweep (Benjamini-Hochberg); with several training seeds, "
         "boot = cluster bootstrap 95 % over training seeds and seeds = the range of the seeds' own rates.",
         "",
-        "| cell | overrides | status | " + " | ".join(cells) + " |",
-        "|---|---|---|" + "---|" * len(cells),
     ]
-    for row in rows:
-        entries = []
-        for cell in cells:
-            if f"{cell} success" in row:
-                entries.append(_entry(row, cell))
-            else:
-                entries.append("-")
-        lines.append(f"| {row['cell']} | {row['overrides']} | {row['status']} | " + " | ".join(entries) + " |")
-    atomic.write_text(ctx.run_dir / "ablation.md", "\n".join(lines) + "\n")
+    body = [
+        [
+            row["cell"],
+            row["overrides"],
+            row["status"],
+            *(_entry(row, c) if f"{c} success" in row else "-" for c in cells),
+        ]
+        for row in rows
+    ]
+    text = "\n".join(lines) + "\n" + markdown_table(["cell", "overrides", "status", *cells], body)
+    atomic.write_text(ctx.run_dir / "ablation.md", text)
     _plot(rows, plan, ctx.run_dir / "ablation.png")
     atomic.write_json(ctx.run_dir / "ablation.json", rows)
-    print_markdown(ctx.console, "\n".join(lines) + "\n")
+    print_markdown(ctx.console, text)
     failed = [r for r in rows if r["status"] != "FINISHED"]
     if failed:
         ctx.console.print(f"{len(failed)} cell(s) did not finish; re-run the same command to redo them")

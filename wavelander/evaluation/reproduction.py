@@ -11,6 +11,8 @@ from __future__ import annotations
 
 from typing import Any
 
+from wavelander.runtime.terminal import markdown_table
+
 PAPER_TABLE: dict[tuple[str, str], dict[str, float]] = {
     ("constant", "cf2"): {"30deg": 0.33, "40deg": 0.14, "60deg": 0.08},
     ("constant", "x2"): {"30deg": 0.27, "40deg": 0.21, "60deg": 0.05},
@@ -109,9 +111,8 @@ def extended_markdown(summary: dict[str, Any], title: str = "# Extended comparis
         "exact paired McNemar p against constant descent, and smoothness: the mean |change of v_ref| per control "
         "step in m/s. The oracle knows the pad's future: an upper bound.",
         "",
-        "| vehicle | wave | " + " | ".join(strategies) + " |",
-        "|---|---|" + "---|" * len(strategies),
     ]
+    body = []
     for vehicle in summary["vehicles"]:
         for wave in summary["waves"]:
             entries = []
@@ -129,5 +130,5 @@ def extended_markdown(summary: dict[str, Any], title: str = "# Extended comparis
                 if cell.get("mean_command_change") is not None:
                     text += f" dv={cell['mean_command_change']:.3f}"
                 entries.append(text)
-            lines.append(f"| {vehicle.upper()} | {wave} | " + " | ".join(entries) + " |")
-    return "\n".join(lines) + "\n"
+            body.append([vehicle.upper(), wave, *entries])
+    return "\n".join(lines) + "\n" + markdown_table(["vehicle", "wave", *strategies], body)
