@@ -40,7 +40,8 @@ def run(config: RootConfig, ctx: RunContext) -> None:
     exported = export_checkpoint(config, final, ctx.run_dir / "exported", ctx.mlflow_run_id)
     ctx.log_artifact(exported, "exported")
     wall = time.monotonic() - trainer.started
-    bounds = bounds_at(trainer, int(load_checkpoint(final)["iter"]))
+    exported_iteration = int(load_checkpoint(final)["iter"])
+    bounds = bounds_at(trainer, exported_iteration)
     summary = {
         "best_success": trainer.best_success,
         "best_iteration": trainer.best_iteration,
@@ -48,7 +49,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
         "iterations": config.ppo.max_iterations,
         "wall_time_s": wall,
         "exported_from": str(final),
-        "exported_iteration": int(load_checkpoint(final)["iter"]),
+        "exported_iteration": exported_iteration,
         "bounds": bounds,
     }
     atomic.write_json(ctx.run_dir / "training_summary.json", summary)
