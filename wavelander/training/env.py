@@ -24,7 +24,8 @@ deployed and estimates better from the true state.
 
 Randomness: per-episode draws (wave parameters, initial state, delay, mass, damping) come from a NumPy generator,
 per-step draws (OU noise, observation noise) from a torch generator, both seeded from the env's seed, so a seeded
-env replays exactly.
+env replays exactly. On a CUDA device the state, the noise and the rewards stay on the device; the per-episode
+draws cross from the host once per step that resets envs, packed into one copy.
 """
 
 from __future__ import annotations
@@ -78,6 +79,8 @@ class LandingEnv(VecEnv):
         self.heave_rate = torch.zeros(n, device=device)
         self.previous_tilt = torch.zeros(n, device=device)
         self.episode_sums = {term: torch.zeros(n, device=device) for term in TERMS}
+        noise_std = [config.env.obs_noise_height] * 2 + [config.env.obs_noise_attitude] * 2
+        self.noise_scale = torch.tensor(noise_std, device=device)
         params = multisine.sample_params(config.wave, self.rng, n, tilt_scale).to_torch(device)
         self.wave_params = params
         self.wave_state = multisine.initial_state(params)
@@ -147,11 +150,6 @@ class LandingEnv(VecEnv):
 
     def _observe(self, clean: torch.Tensor) -> TensorDict:
         """Actor and critic observations from the noise-free observation of the current state."""
-        cfg = self.env_cfg
-        scale = torch.tensor(
-            [cfg.obs_noise_height, cfg.obs_noise_height, cfg.obs_noise_attitude, cfg.obs_noise_attitude],
-            device=self.device,
-        )
         noise = torch.randn(self.num_envs, OBSERVATION_SIZE, device=self.device, generator=self.generator)
         pose = self.wave_state.pose
         privileged = torch.cat(
@@ -166,7 +164,7 @@ class LandingEnv(VecEnv):
             dim=1,
         )
         return TensorDict(
-            {"policy": clean + noise * scale, "critic": torch.cat([clean, privileged], dim=1)},
+            {"policy": clean + noise * self.noise_scale, "critic": torch.cat([clean, privileged], dim=1)},
             batch_size=[self.num_envs],
             device=self.device,
         )
@@ -201,28 +199,46 @@ class LandingEnv(VecEnv):
         damping = rng.uniform(cfg.damping_min, cfg.damping_max, n)
         delay = rng.integers(0, cfg.delay_steps_max + 1, n)
 
-        def put(target: torch.Tensor, value: np.ndarray) -> None:
-            target[ids] = torch.as_tensor(value, dtype=target.dtype, device=self.device)
-
         p, s = self.wave_params, self.wave_state
-        for name in ("amplitude", "omega", "phase", "bound", "ou_sigma"):
-            put(getattr(p, name), getattr(fresh, name))
-        put(s.t, start.t)
-        put(s.noise, start.noise)
-        put(s.pose, start.pose)
-        put(self.heave_rate, heave_rate)
-        put(self.z, start.pose[:, 0] + height)
-        put(self.v, speed)
-        put(self.mass_scale, mass)
-        put(self.damping, damping)
-        put(self.tau, mass / damping)
-        put(self.delay, delay)
+        fresh_values = [
+            (p.amplitude, fresh.amplitude),
+            (p.omega, fresh.omega),
+            (p.phase, fresh.phase),
+            (p.bound, fresh.bound),
+            (p.ou_sigma, fresh.ou_sigma),
+            (s.t, start.t),
+            (s.noise, start.noise),
+            (s.pose, start.pose),
+            (self.heave_rate, heave_rate),
+            (self.z, start.pose[:, 0] + height),
+            (self.v, speed),
+            (self.mass_scale, mass),
+            (self.damping, damping),
+            (self.tau, mass / damping),
+            (self.delay, delay),
+            (self.previous_tilt, tilt_from_quat(quat_from_roll_pitch(start.pose[:, 1], start.pose[:, 2]))),
+        ]
+        self._put_rows(ids, fresh_values)
         self.commands[ids] = 0.0
         self.previous_command[ids] = 0.0
         self.episode_length_buf[ids] = 0
         for term in TERMS:
             self.episode_sums[term][ids] = 0.0
-        put(self.previous_tilt, tilt_from_quat(quat_from_roll_pitch(start.pose[:, 1], start.pose[:, 2])))
+
+    def _put_rows(self, ids: torch.Tensor, pairs: list[tuple[torch.Tensor, np.ndarray]]) -> None:
+        """Write host-drawn values into rows ids of device tensors with one host-to-device copy.
+
+        Every value goes through float32 (exact for the delay's small integers), as each tensor would hold it.
+        """
+        n = len(ids)
+        packed = np.concatenate([np.asarray(value, dtype=np.float32).reshape(n, -1) for _, value in pairs], axis=1)
+        rows = torch.as_tensor(packed, device=self.device)
+        offset = 0
+        for target, _ in pairs:
+            width = target[0].numel()
+            block = rows[:, offset : offset + width].reshape(n, *target.shape[1:])
+            target[ids] = block.to(target.dtype)
+            offset += width
 
     def set_tilt_scale(self, tilt_scale: float) -> None:
         """Curriculum hook: episodes that start from now on draw pad tilt bounds scaled by tilt_scale."""
