@@ -6,6 +6,7 @@ Heavy libraries (torch, MuJoCo, MLflow, Hydra) are imported inside the commands,
 
 from __future__ import annotations
 
+import shlex
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -75,9 +76,11 @@ def _interrupted(error: KeyboardInterrupt) -> str:
     run_dir, stage = getattr(error, "run_dir", None), getattr(error, "stage", None)
     if run_dir is None:
         return "interrupted before a run folder was created; nothing was written"
+    given = [o for o in getattr(error, "overrides", []) if not o.startswith("resume=")]
     how = {
         "train": f"resume with: wavelander train resume={run_dir}",
-        "evaluate": "the episodes finished so far are in its episodes.csv; re-run the command for the full grid",
+        "evaluate": "the episodes finished so far are in its episodes.csv; fly only the others with: "
+        + shlex.join(["wavelander", "eval", *given, f"resume={run_dir}"]),
         "ablate": "re-run the same command: finished cells are skipped, interrupted training resumes",
     }.get(str(stage), "re-run the command")
     return f"interrupted; everything finished so far is kept in {run_dir}; {how}"
@@ -111,6 +114,10 @@ def _print_config(config) -> None:
 def _dispatch(stage: str, overrides: list[str], dry_run: bool, **options: Any) -> None:
     def action() -> None:
         config, full = _compose(stage, overrides)
+        if stage == "evaluate" and config.resume:
+            from wavelander.stages.evaluate import resume_dir
+
+            options["run_dir"] = resume_dir(config, full)
         if dry_run:
             _print_config(config)
             return

@@ -34,7 +34,8 @@ class RootConfig:
     run_name: str | None = None
     """Name of the run folder and MLflow run; None derives it from the stage and the overrides."""
     resume: str | None = None
-    """Run folder or MLflow run id to resume training from."""
+    """train: the run folder or MLflow run id to resume training from; eval: the interrupted eval run folder to
+    finish (same plan), keeping its episodes and writing into it."""
     wave: WaveConfig = field(default_factory=WaveConfig)
     """Platform motion."""
     vehicle: VehicleConfig = field(default_factory=VehicleConfig)

@@ -1,15 +1,15 @@
 """The paired-seed MuJoCo evaluation grid of vertical strategies (stage `evaluate`) and its table.
 
 Cells are vehicle x wave x strategy; `eval=paper` (or `--grid paper`) is the paper's grid. All episodes of one
-vehicle run in lock-step batches; each finished episode is appended to episodes.csv at once, so an interrupted
-grid keeps what it finished. At the end the file is rewritten sorted, and summary.json, table.md and the figures
-are written before anything is logged to MLflow.
+vehicle run in lock-step batches; each finished episode is appended to episodes.csv at once (whole lines, flushed),
+so an interrupted grid keeps what it finished and a resumed one (wavelander.evaluation.resume) flies only the
+rest. At the end the file is rewritten sorted, and summary.json, table.md and the figures are written before
+anything is logged to MLflow.
 """
 
 from __future__ import annotations
 
 import csv
-import math
 import os
 import threading
 import time
@@ -28,6 +28,7 @@ from wavelander.config.wave import WaveConfig
 from wavelander.errors import CheckpointError
 from wavelander.evaluation.metrics import paired_test, summarise_cell
 from wavelander.evaluation.protocol import EPISODE_FIELDS, EpisodeSpec, Trace, simulate
+from wavelander.evaluation.resume import format_row, parse_row
 from wavelander.evaluation.strategies import DISPLAY_NAMES, STRATEGIES, check_strategies
 from wavelander.evaluation.strategies.oracle import add_oracle_fraction
 from wavelander.landing.episode import check_rates, initial_conditions
@@ -56,14 +57,6 @@ def cell_configs(config: RootConfig, overrides: list[str]) -> tuple[list[Vehicle
     return vehicles, waves
 
 
-def _csv_value(value: Any) -> Any:
-    if isinstance(value, float):
-        return "" if math.isnan(value) else f"{value:.6g}"
-    if isinstance(value, bool):
-        return int(value)
-    return value
-
-
 def _sort_key(row: Mapping[str, Any]) -> tuple:
     return row["vehicle"], row["wave"], row["strategy"], row["seed"]
 
@@ -74,10 +67,13 @@ def run_grid(
     waves: list[WaveConfig],
     out_dir: Path,
     console: Any = None,
+    done: list[dict] | None = None,
 ) -> tuple[list[dict], list[Trace], float]:
-    """Run every episode of the grid, appending rows to out_dir/episodes.csv as they finish.
+    """Run every episode of the grid but those in `done` (rows of a resumed run), appending rows to
+    out_dir/episodes.csv as they finish.
 
-    Returns the rows (sorted), the traces of the first eval.traces seeds, and the wall time in seconds.
+    Returns the rows (sorted, as episodes.csv holds them), the traces of the first eval.traces seeds, and the wall
+    time in seconds.
     """
     e = config.eval
     check_strategies(e.strategies)
@@ -95,21 +91,30 @@ def run_grid(
     loaded = {v.name: load_vehicle(v, e.physics_dt) for v in vehicles}
     tracks = {w.name: episode_motion(config.seed, w, range(e.seeds), e.time_limit_s) for w in waves}
     starts = initial_conditions(config, e.seeds)
+    rows: list[dict] = list(done or [])
+    skipped = {_sort_key(row) for row in rows}
     units = []
     for vehicle_cfg in vehicles:
         specs = [
-            EpisodeSpec(vehicle_cfg.name, w.name, s, i) for w in waves for s in e.strategies for i in range(e.seeds)
+            EpisodeSpec(vehicle_cfg.name, w.name, s, i)
+            for w in waves
+            for s in e.strategies
+            for i in range(e.seeds)
+            if (vehicle_cfg.name, w.name, s, i) not in skipped
         ]
         size = e.batch_size or len(specs)
         units += [(vehicle_cfg, specs[k : k + size]) for k in range(0, len(specs), size)]
-    rows: list[dict] = []
     traces: list[Trace] = []
     lock = threading.Lock()
     stop = threading.Event()
     path = out_dir / "episodes.csv"
+    with atomic.atomic_open(path, newline="") as out:
+        writer = csv.DictWriter(out, fieldnames=EPISODE_FIELDS)
+        writer.writeheader()
+        writer.writerows(format_row(row) for row in rows)
     started = time.perf_counter()
     with (
-        open(path, "w", newline="") as handle,
+        open(path, "a", newline="") as handle,
         Progress(
             TextColumn("[bold]eval[/] episodes"),
             BarColumn(),
@@ -121,15 +126,14 @@ def run_grid(
         ) as progress,
     ):
         writer = csv.DictWriter(handle, fieldnames=EPISODE_FIELDS)
-        writer.writeheader()
         task = progress.add_task("episodes", total=sum(len(chunk) for _, chunk in units))
 
         def finish(finished: list[dict]) -> None:
+            text = [format_row(row) for row in finished]
             with lock:
-                for row in finished:
-                    writer.writerow({k: _csv_value(v) for k, v in row.items()})
+                writer.writerows(text)
                 handle.flush()
-                rows.extend(finished)
+                rows.extend(parse_row(line) for line in text)
                 progress.advance(task, len(finished))
 
         def run(unit: tuple[VehicleConfig, list[EpisodeSpec]]) -> None:
@@ -160,7 +164,7 @@ def run_grid(
     with atomic.atomic_open(path, newline="") as out:
         writer = csv.DictWriter(out, fieldnames=EPISODE_FIELDS)
         writer.writeheader()
-        writer.writerows({k: _csv_value(v) for k, v in row.items()} for row in rows)
+        writer.writerows(format_row(row) for row in rows)
     return rows, traces, wall
 
 

@@ -233,6 +233,7 @@ def run_context(
         tracker.end("KILLED")
         error.run_dir = run_dir  # type: ignore[attr-defined]  # read by the CLI's interrupt message
         error.stage = stage  # type: ignore[attr-defined]
+        error.overrides = list(overrides)  # type: ignore[attr-defined]
         raise
     except BaseException as error:
         _write_status(run_dir, "FAILED", f"{type(error).__name__}: {error}")

@@ -1,5 +1,6 @@
 """Stage `evaluate` (`wavelander eval`): the paired-seed grid (wavelander.evaluation.grid), its summary, table,
-figures and MLflow logs."""
+figures and MLflow logs; `resume=<eval run folder>` keeps the episodes that folder finished under the same plan
+(wavelander.evaluation.resume)."""
 
 from __future__ import annotations
 
@@ -8,37 +9,68 @@ from pathlib import Path
 
 from wavelander import atomic
 from wavelander.config import RootConfig
-from wavelander.evaluation import figures
+from wavelander.evaluation import figures, resume
 from wavelander.evaluation.grid import cell_configs, run_grid, summarise, table_markdown, write_traces
 from wavelander.evaluation.strategies import STRATEGIES
-from wavelander.landing.policy import choose_policy, load_policy
+from wavelander.landing.policy import PolicyChoice, choose_policy, load_policy
 from wavelander.runtime.run_context import RunContext
 from wavelander.runtime.terminal import print_markdown
 
 
+def _chosen(config: RootConfig) -> tuple[RootConfig, PolicyChoice | None]:
+    """The config with eval.policy set to the policy file it flies (None when no strategy needs one)."""
+    if not any(STRATEGIES[s].needs_policy for s in config.eval.strategies if s in STRATEGIES):
+        return config, None
+    choice = choose_policy(config.eval.policy, config.output_dir)
+    return dataclasses.replace(config, eval=dataclasses.replace(config.eval, policy=str(choice.path))), choice
+
+
+def resume_dir(config: RootConfig, overrides: list[str]) -> Path:
+    """The eval run folder that resume= names, once its recorded plan is checked to be this run's (before any
+    file in it is touched): the resumed run writes into it."""
+    config, _ = _chosen(config)
+    vehicles, waves = cell_configs(config, overrides)
+    folder = Path(str(config.resume))
+    resume.check_same_plan(folder, resume.eval_plan(config, vehicles, waves))
+    return folder
+
+
+def _sim_seconds(rows: list[dict], config: RootConfig) -> float:
+    return sum(r["time_to_touchdown"] if r["landed"] else config.eval.time_limit_s for r in rows)
+
+
 def run(config: RootConfig, ctx: RunContext) -> None:
     """The `evaluate` stage: run the grid into ctx.run_dir, then log the summary and the folder to MLflow."""
-    policy = None
-    if any(STRATEGIES[s].needs_policy for s in config.eval.strategies if s in STRATEGIES):
-        choice = choose_policy(config.eval.policy, config.output_dir)
+    config, choice = _chosen(config)
+    policy = config.eval.policy if choice else None
+    if choice:
         load_policy(str(choice.path), config.output_dir)  # a broken policy is its one-line error, before anything
         ctx.console.print(choice.line())
-        policy = str(choice.path)
-        config = dataclasses.replace(config, eval=dataclasses.replace(config.eval, policy=policy))
     vehicles, waves = cell_configs(config, list(getattr(ctx, "overrides", [])))
     out = Path(ctx.run_dir)
-    rows, traces, wall = run_grid(config, vehicles, waves, out, ctx.console)
+    plan = resume.eval_plan(config, vehicles, waves)
+    done: list[dict] = []
+    if config.resume:
+        # traced seeds fly again: their per-step traces were not kept
+        kept = resume.finished_rows(Path(config.resume), plan)
+        done = [row for row in kept if row["seed"] >= config.eval.traces]
+        total = config.eval.seeds * len(config.eval.strategies) * len(vehicles) * len(waves)
+        ctx.console.print(f"resuming {config.resume}: {len(done)} of {total} episodes kept, flying the others")
+        ctx.set_tags({"resumed_from": str(Path(config.resume).resolve())})
+    resume.write_plan(out, plan)
+    rows, traces, wall = run_grid(config, vehicles, waves, out, ctx.console, done)
     wave_names = [w.name for w in waves]
     vehicle_names = [v.name for v in vehicles]
     cells = summarise(rows, config)
-    simulated = sum(r["time_to_touchdown"] if r["landed"] else config.eval.time_limit_s for r in rows)
+    simulated = _sim_seconds(rows, config)
+    flown = simulated - _sim_seconds(done, config)
     broken = sum(r["contact"] == "nonfinite_command" for r in rows)
     if broken:
         ctx.console.print(
             f"[bold red]{broken} episode(s) ended on a non-finite command[/] (contact=nonfinite_command in "
             "episodes.csv, counted as failures; the other episodes of their batches are unaffected)"
         )
-    speed = simulated / wall if wall > 0 else None
+    speed = flown / wall if wall > 0 else None
     summary = {
         "nonfinite_episodes": broken,
         "seeds": config.eval.seeds,
@@ -64,7 +96,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
         figures.policy_behaviour(
             shown[: max(1, min(3, len(shown)))], config.eval.success_threshold, out / "policy_behaviour.png"
         )
-    ctx.console.print(f"[bold]eval[/] {len(rows)} episodes in {wall:.1f} s ({simulated / max(wall, 1e-9):.0f} sim-s/s)")
+    ctx.console.print(f"[bold]eval[/] {len(rows) - len(done)} episodes in {wall:.1f} s ({speed or 0.0:.0f} sim-s/s)")
     print_markdown(ctx.console, (out / "table.md").read_text())
     metrics: dict[str, float] = {"wall_s": wall, "sim_s_per_wall_s": speed or 0.0}
     for cell in cells:
@@ -77,6 +109,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
             metrics[f"{prefix}.mcnemar_p"] = cell["mcnemar_vs_constant"]["p_value"]
     ctx.log_metrics(metrics)
     for name in (
+        resume.PLAN_FILE,
         "episodes.csv",
         "summary.json",
         "table.md",

@@ -1,0 +1,157 @@
+"""Resuming an interrupted evaluation: episodes.csv's row format, the plan's identity, and the rows a resume keeps.
+
+An eval run folder records its plan in eval_plan.json: every resolved setting that can change an episode's result
+(the config less where and how it runs, each listed vehicle and wave preset as resolved, the policy file's hash).
+`wavelander eval <same overrides> resume=<run folder>` keeps the episodes already in that folder's episodes.csv
+and flies only the others. An episode's result depends on its seed alone, never on the batch or thread it ran in,
+so the resumed episodes.csv equals an uninterrupted run's. A different plan is refused, naming what differs: its
+rows are results of other settings, and the folder is left as it was.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import hashlib
+import json
+import math
+import shlex
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any, cast
+
+from omegaconf import OmegaConf
+
+from wavelander import atomic
+from wavelander.config import RootConfig
+from wavelander.config.vehicle import VehicleConfig
+from wavelander.config.wave import WaveConfig
+from wavelander.errors import ConfigError
+from wavelander.evaluation.protocol import EPISODE_FIELDS
+from wavelander.runtime.run_context import flatten
+
+PLAN_FILE = "eval_plan.json"
+"""File in an eval run folder that records the identity of its plan."""
+PLACEMENT = ("output_dir", "tracking", "run_name", "resume")
+"""Top-level keys left out of the plan: where a run is written and logged."""
+HOW = ("threads", "batch_size", "compact_fraction", "traces")
+"""eval.* keys left out of the plan: how fast episodes run and what is recorded beside them, not their results
+(the batch-size, compaction and thread invariance is tested)."""
+TEXT_FIELDS = ("vehicle", "wave", "strategy", "contact")
+INT_FIELDS = ("seed", "retreats")
+BOOL_FIELDS = ("landed", "success")
+
+
+def format_row(row: Mapping[str, Any]) -> dict[str, str]:
+    """One episode as episodes.csv writes it: floats to 6 significant digits (NaN empty), booleans as 0/1."""
+    text = {}
+    for key, value in row.items():
+        if isinstance(value, float):
+            text[key] = "" if math.isnan(value) else f"{value:.6g}"
+        else:
+            text[key] = str(int(value)) if isinstance(value, bool) else str(value)
+    return text
+
+
+def parse_row(text: Mapping[str, str]) -> dict[str, Any]:
+    """One episodes.csv row as typed values; every summary is computed from these, so a resumed run's summary
+    equals an uninterrupted one's."""
+    row: dict[str, Any] = {}
+    for key in EPISODE_FIELDS:
+        value = text[key]
+        if key in TEXT_FIELDS:
+            row[key] = value
+        elif key in INT_FIELDS:
+            row[key] = int(value)
+        elif key in BOOL_FIELDS:
+            row[key] = value in ("1", "True")
+        else:
+            row[key] = float(value) if value else float("nan")
+    return row
+
+
+def eval_plan(config: RootConfig, vehicles: list[VehicleConfig], waves: list[WaveConfig]) -> dict[str, Any]:
+    """The plan of an evaluation as flat dotted keys; config.eval.policy must be the chosen policy file."""
+    resolved = cast(dict[str, Any], OmegaConf.to_container(OmegaConf.structured(config), resolve=True))
+    for key in PLACEMENT:
+        resolved.pop(key, None)
+    for key in HOW:
+        resolved["eval"].pop(key, None)
+    if config.eval.policy:
+        resolved["eval"]["policy"] = f"sha256 {hashlib.sha256(Path(config.eval.policy).read_bytes()).hexdigest()[:16]}"
+    resolved["cells"] = {
+        "vehicles": {v.name: dataclasses.asdict(v) for v in vehicles},
+        "waves": {w.name: dataclasses.asdict(w) for w in waves},
+    }
+    return json.loads(json.dumps(flatten(resolved), default=str))
+
+
+def identity(plan: Mapping[str, Any]) -> str:
+    """16 hex digits of a hash of the plan."""
+    return hashlib.sha256(json.dumps(plan, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def write_plan(run_dir: Path, plan: Mapping[str, Any]) -> None:
+    """Record the plan in the run folder before any episode runs."""
+    atomic.write_json(run_dir / PLAN_FILE, {"identity": identity(plan), "plan": dict(plan)})
+
+
+def _recorded_plan(folder: Path) -> dict[str, Any]:
+    fix = "give resume= the folder an interrupted `wavelander eval` printed, or drop resume= to start a new run"
+    if not folder.is_dir():
+        raise ConfigError(f"resume={folder} is not a folder", fix=fix)
+    try:
+        recorded = json.loads((folder / PLAN_FILE).read_text())
+    except (OSError, ValueError):
+        raise ConfigError(
+            f"resume={folder} has no readable {PLAN_FILE}: it is not an eval run folder, or an older wavelander "
+            "wrote it", fix=fix
+        ) from None  # fmt: skip
+    if not isinstance(recorded, dict) or not isinstance(recorded.get("plan"), dict):
+        raise ConfigError(f"resume={folder}: {PLAN_FILE} is not a plan record", fix=fix)
+    return recorded
+
+
+def check_same_plan(folder: Path, plan: Mapping[str, Any]) -> None:
+    """Refuse to resume folder with another plan than the one it was run with, naming what differs."""
+    recorded = _recorded_plan(folder)
+    if recorded.get("identity") == identity(plan):
+        return
+    before = recorded["plan"]
+    differ = sorted(k for k in {*before, *plan} if before.get(k, "(absent)") != plan.get(k, "(absent)"))
+    shown = ", ".join(f"{k}: {before.get(k, '(absent)')} there, {plan.get(k, '(absent)')} here" for k in differ[:3])
+    more = f" and {len(differ) - 3} more" if len(differ) > 3 else ""
+    try:
+        given = (folder / "overrides.txt").read_text().splitlines()
+    except OSError:
+        given = []
+    command = shlex.join(["wavelander", "eval", *[o for o in given if not o.startswith("resume=")]])
+    raise ConfigError(
+        f"resume={folder} was evaluated with another plan ({shown or 'a different identity'}{more}); its episodes "
+        "are not results of this one",
+        fix=f"resume it with its own overrides ({command} resume={shlex.quote(str(folder))}), or drop resume= to "
+        "start a new run",
+    )
+
+
+def finished_rows(folder: Path, plan: Mapping[str, Any]) -> list[dict[str, Any]]:
+    """The episodes in folder/episodes.csv, once its plan is checked to be this one; a last line an interrupt cut
+    short is dropped (that episode runs again)."""
+    check_same_plan(folder, plan)
+    path = folder / "episodes.csv"
+    if not path.is_file():
+        return []
+    text = path.read_text()
+    if not text.endswith("\n"):
+        text = text[: text.rfind("\n") + 1]
+    rows = {}
+    for number, line in enumerate(csv.DictReader(text.splitlines()), start=2):
+        try:
+            row = parse_row(line)
+        except (KeyError, TypeError, ValueError):
+            raise ConfigError(
+                f"resume={folder}: line {number} of episodes.csv is not an episode row",
+                fix="drop resume= to start a new run (the folder is left as it is)",
+            ) from None
+        rows[(row["vehicle"], row["wave"], row["strategy"], row["seed"])] = row
+    return list(rows.values())
