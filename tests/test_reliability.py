@@ -5,6 +5,9 @@ nothing is lost and the run ends FINISHED."""
 from __future__ import annotations
 
 import json
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -134,3 +137,34 @@ def test_a_store_that_never_comes_back_lists_what_was_not_logged(tmp_path: Path,
     assert metrics == [{"key": "success", "value": 0.7, "timestamp": metrics[0]["timestamp"], "step": 4}]
     assert pending["queued"][-1]["status"] == "FINISHED"
     assert json.loads((ctx.run_dir / "status.json").read_text())["status"] == "FINISHED"
+
+
+def test_a_read_only_store_is_one_line_naming_it_and_the_fix(tmp_path: Path, isolated: list[str]) -> None:
+    """Root ignores file modes, so a chmod 444 mlflow.db cannot be made here; instead the same store is opened
+    read-only through SQLite's URI form (sqlite:///file:PATH?mode=ro&uri=true). Every write then fails inside
+    MLflow's real SQLAlchemy store with SQLite's own "attempt to write a readonly database", as a read-only file
+    gives any other user. A subprocess, because MLflow logs to the stderr it found when it was imported."""
+    with run_context(compose(isolated), "demo", isolated):
+        pass  # creates and migrates the store
+    database = tmp_path / "mlflow.db"
+    environment = {
+        **os.environ,
+        "PYTHONPATH": str(Path(__file__).resolve().parents[1]),
+        "MLFLOW_TRACKING_URI": f"sqlite:///file:{database}?mode=ro&uri=true",
+    }
+    command = ["waves", "--seeds", "1", "--duration", "1", f"output_dir={tmp_path}", "run_name=ro"]
+    result = subprocess.run(
+        [sys.executable, "-m", "wavelander", *command], env=environment, cwd=tmp_path, capture_output=True, text=True
+    )
+    assert result.returncode == 3, result.stderr
+    lines = result.stderr.strip().splitlines()  # the stage's own report, then the error
+    assert [n for n, text in enumerate(lines) if text.startswith("error: ")] == [len(lines) - 1], result.stderr
+    assert not [text for text in lines if "mlflow" in text.lower() and "error: " not in text], result.stderr
+    assert "Traceback" not in result.stderr and "OperationalError" not in result.stderr
+    line = lines[-1]
+    assert line.startswith("error: results are in ") and f"the MLflow store {database} is not writable" in line
+    assert f"; fix: make {database} and its folder writable" in line
+    (run_dir,) = (tmp_path / "waves").glob("*-ro")
+    assert (run_dir / "waves.json").is_file() and (run_dir / PENDING_FILE).is_file()
+    assert json.loads((run_dir / "status.json").read_text())["status"] == "FINISHED"
+    assert not (tmp_path / "file:").exists()  # the store's lock sits beside the database, not in a folder "file:"

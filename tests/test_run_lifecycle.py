@@ -12,7 +12,9 @@ import textwrap
 import time
 from pathlib import Path
 
+import pytest
 from mlflow.tracking import MlflowClient
+from test_ablation_run import TINY
 
 from wavelander.config import compose
 from wavelander.runtime.run_context import run_context
@@ -120,3 +122,35 @@ def test_an_interrupted_train_names_its_folder_and_the_resume_command_that_works
     assert json.loads((run_dir / "status.json").read_text())["status"] == "KILLED"
     assert compose([f"resume={run_dir}"]).resume == str(run_dir)
     assert compose(["resume=outputs/train/20250101-000000-train_wave=40deg"]).resume.endswith("wave=40deg")
+
+
+@pytest.mark.slow
+def test_sigint_to_the_ablate_parent_alone_ends_its_cell_and_training_runs_killed(tmp_path: Path) -> None:
+    """Ctrl-C reaches the whole foreground group, but `kill -INT <ablate pid>` (or a scheduler) reaches the parent
+    only: it must pass the interrupt on to the launched cells, whose runs would otherwise stay RUNNING."""
+    environment = {**os.environ, "PYTHONPATH": str(ROOT)}
+    environment.pop("MLFLOW_TRACKING_URI", None)
+    sweep = ["ablate", "ppo.activation=elu,tanh", *TINY, "ppo.max_iterations=100000", "ppo.save_interval=1"]
+    parent = subprocess.Popen(
+        [sys.executable, "-m", "wavelander", *sweep, f"output_dir={tmp_path}", "--seeds", "1"], env=environment
+    )
+    try:
+        deadline = time.monotonic() + 600
+        while not list(tmp_path.glob("ablate/*/cells/*/train/*/checkpoints/model_*.pt")):
+            assert parent.poll() is None and time.monotonic() < deadline, "training never checkpointed"
+            time.sleep(0.5)
+        parent.send_signal(signal.SIGINT)
+        assert parent.wait(timeout=300) == 130
+    finally:
+        parent.kill()
+    (sweep_dir,) = (tmp_path / "ablate").iterdir()
+    (cell,) = (sweep_dir / "cells").iterdir()
+    for folder in (sweep_dir, cell, cell / "train" / "seed-0"):
+        assert json.loads((folder / "status.json").read_text())["status"] == "KILLED", folder
+    client = _client(tmp_path)
+    runs = client.search_runs([client.get_experiment_by_name("wavelander").experiment_id])
+    assert len(runs) == 3 and {r.data.tags["stage"]: r.info.status for r in runs} == {
+        "ablate": "KILLED",
+        "ablate-cell": "KILLED",
+        "train": "KILLED",
+    }

@@ -25,10 +25,10 @@ from rich.console import Console
 
 from wavelander import atomic
 from wavelander.config.root import RootConfig
-from wavelander.errors import ConfigError, TrackingError
+from wavelander.errors import ConfigError
 from wavelander.runtime.provenance import provenance
 from wavelander.runtime.terminal import make_console
-from wavelander.runtime.tracking import PENDING_FILE, Tracker, resolve_uri
+from wavelander.runtime.tracking import Tracker, failure, resolve_uri
 
 
 def seed_everything(seed: int) -> None:
@@ -242,8 +242,4 @@ def run_context(
     _write_status(run_dir, "FINISHED")
     tracker.end("FINISHED")
     if config.tracking.enabled and tracker.error is not None:
-        listed = f"; what was not logged is listed in {run_dir / PENDING_FILE}" if tracker.pending()["queued"] else ""
-        raise TrackingError(
-            f"results are in {run_dir}, but the MLflow store at {tracker.uri} failed ({tracker.error}){listed}",
-            fix="make the store at tracking.uri / MLFLOW_TRACKING_URI reachable and writable, then re-run",
-        )
+        raise failure(tracker, run_dir)

@@ -20,6 +20,7 @@ from typing import Any
 
 from wavelander import atomic
 from wavelander.config.tracking import TrackingConfig
+from wavelander.errors import TrackingError
 
 PARAM_VALUE_LIMIT = 6000
 """MLflow's limit on the length of a parameter value."""
@@ -44,29 +45,61 @@ def resolve_uri(tracking: TrackingConfig, output_dir: str | Path) -> str:
 
 def _fail_fast() -> None:
     """Bound MLflow's HTTP retries so an unreachable server is reported in seconds, not minutes, and keep
-    MLflow's and alembic's own error logs off the terminal (the run context reports the cause in one line)."""
+    MLflow's, alembic's and SQLAlchemy's own error logs off the terminal (the run context reports the cause in one
+    line). MLflow sets its loggers' levels when it is first imported, so it is imported before they are set."""
+    import mlflow  # noqa: F401
+
     os.environ.setdefault("MLFLOW_HTTP_REQUEST_MAX_RETRIES", "0")
     os.environ.setdefault("MLFLOW_HTTP_REQUEST_TIMEOUT", "10")
-    for name in ("mlflow", "alembic", "sqlalchemy"):
+    for name in ("mlflow", "alembic", "sqlalchemy", "sqlalchemy.engine", "huey"):
         logging.getLogger(name).setLevel(logging.CRITICAL)
+
+
+READ_ONLY_CAUSE = "SQLite: attempt to write a readonly database"
+READ_ONLY = f"the store is read-only ({READ_ONLY_CAUSE})"
+"""Tracker.error when the store refused to be written: retrying cannot help, the user must change the store."""
 
 
 def _one_line(error: BaseException) -> str:
     text = str(error).strip()
     if "readonly database" in text or "read-only" in text:
-        return f"{type(error).__name__}: the store is read-only (attempt to write a readonly database)"
+        return READ_ONLY
     return f"{type(error).__name__}: {text.splitlines()[0] if text else ''}"[:300]
+
+
+def sqlite_path(uri: str) -> Path | None:
+    """The database file of a SQLite tracking URI (sqlite:///path, or SQLite's URI form sqlite:///file:path?...),
+    None for any other store."""
+    if not uri.startswith("sqlite:///"):
+        return None
+    return Path(uri.removeprefix("sqlite:///").removeprefix("file:").split("?", 1)[0])
+
+
+def failure(tracker: Tracker, run_dir: Path) -> TrackingError:
+    """The one-line error of a run whose results are on disk but whose store failed."""
+    listed = f"; what was not logged is listed in {run_dir / PENDING_FILE}" if tracker.pending()["queued"] else ""
+    if tracker.error == READ_ONLY:
+        store = sqlite_path(tracker.uri) or tracker.uri
+        return TrackingError(
+            f"results are in {run_dir}, but the MLflow store {store} is not writable ({READ_ONLY_CAUSE}){listed}",
+            fix=f"make {store} and its folder writable by this user, or point tracking.uri / MLFLOW_TRACKING_URI "
+            "at a store you can write, then re-run",
+        )
+    return TrackingError(
+        f"results are in {run_dir}, but the MLflow store at {tracker.uri} failed ({tracker.error}){listed}",
+        fix="make the store at tracking.uri / MLFLOW_TRACKING_URI reachable and writable, then re-run",
+    )
 
 
 @contextmanager
 def store_lock(uri: str) -> Iterator[None]:
     """Hold an exclusive file lock beside a SQLite store while it is created and migrated (no-op otherwise)."""
-    if not uri.startswith("sqlite:///"):
+    database = sqlite_path(uri)
+    if database is None:
         yield
         return
     import fcntl
 
-    database = Path(uri.removeprefix("sqlite:///"))
     database.parent.mkdir(parents=True, exist_ok=True)
     with open(database.with_name(f".{database.name}.lock"), "a") as handle:
         fcntl.flock(handle, fcntl.LOCK_EX)
