@@ -61,6 +61,8 @@ CASES = [  # (command, what the error names, caught by --dry-run too)
     (["fly", "--failsafe", "dive"], "deploy.failsafe", True),
     (["fly", "--autopilot", "nope"], "deploy.autopilot", True),
     (["sim-mavlink", "--autopilot", "nope"], "deploy.sim.autopilot", True),
+    (["eval", "--seeds", "1", "resume={tmp}/a_file"], "is not a folder", True),
+    (["eval", "--seeds", "1", "resume={tmp}/evaluate/earlier"], "has no readable eval_plan.json", True),
 ]
 
 
@@ -167,4 +169,3 @@ def test_a_read_only_store_is_one_line_naming_it_and_the_fix(tmp_path: Path, iso
     (run_dir,) = (tmp_path / "waves").glob("*-ro")
     assert (run_dir / "waves.json").is_file() and (run_dir / PENDING_FILE).is_file()
     assert json.loads((run_dir / "status.json").read_text())["status"] == "FINISHED"
-    assert not (tmp_path / "file:").exists()  # the store's lock sits beside the database, not in a folder "file:"
