@@ -23,7 +23,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from wavelander.config.vehicle import VehicleConfig
-from wavelander.control.hover_thrust import HoverThrustEstimator, HoverThrustSettings
+from wavelander.control.fused import Constants, cascade_step
+from wavelander.control.hover_thrust import (
+    RECOVERY_BUMP,
+    RECOVERY_TIME_CONSTANT_S,
+    HoverThrustEstimator,
+    HoverThrustSettings,
+)
 from wavelander.sim.rotation import cross, mat_vec
 from wavelander.sim.vehicle import Vehicle
 
@@ -178,6 +184,45 @@ def mix(thrust: np.ndarray, torque: np.ndarray, vehicle: Vehicle) -> np.ndarray:
     return np.clip(base, lo, hi)
 
 
+def constants(vehicle: Vehicle, gains: Gains, dt: float, gravity: float, hover: HoverThrustEstimator) -> Constants:
+    """The compiled step's Constants: these gains, limits and estimator parameters as floats and arrays."""
+    return Constants(
+        dt=dt,
+        gravity=gravity,
+        lateral_kp=float(gains.lateral[0]),
+        lateral_ki=float(gains.lateral[1]),
+        lateral_kd=float(gains.lateral[2]),
+        lateral_feedforward=float(gains.lateral_feedforward),
+        lateral_integral_max=float(gains.lateral_integral_max),
+        lateral_speed_max=float(gains.lateral_speed_max),
+        vel_kp=gains.vel_kp,
+        vel_ki=gains.vel_ki,
+        vel_kd=gains.vel_kd,
+        back_calculation=2.0 / np.maximum(gains.vel_kp[:2], 1e-12),
+        vel_integral_max=float(gains.vel_integral_max),
+        att_kr=gains.att_kr,
+        att_kw=gains.att_kw,
+        tan_tilt_limit=gains.tan_tilt_limit,
+        min_vertical_accel=float(gains.min_vertical_accel),
+        max_thrust=max_collective_thrust(vehicle),
+        inertia=np.ascontiguousarray(vehicle.inertia),
+        allocation_thrust=np.ascontiguousarray(vehicle.allocation[0]),
+        allocation_inverse=np.ascontiguousarray(vehicle.allocation_inverse),
+        ctrl_min=np.ascontiguousarray(vehicle.ctrl_min),
+        ctrl_max=np.ascontiguousarray(vehicle.ctrl_max),
+        hover_enabled=bool(hover.enabled),
+        hover_gravity=float(hover.gravity),
+        hover_process_var=float(hover.process_var),
+        hover_accel_var=float(hover.accel_var),
+        hover_gate=float(hover.gate),
+        hover_initial_var=float(hover.initial_var),
+        hover_low=float(hover.low),
+        hover_high=float(hover.high),
+        hover_alpha=dt / (RECOVERY_TIME_CONSTANT_S + dt),
+        hover_bump=RECOVERY_BUMP * hover.process_var * dt,
+    )
+
+
 class CascadedController:
     """Integrator and estimator state of B episodes and the full cascade from vehicle and pad state to actuator
     commands. `vehicle` is the nominal vehicle; the true one may be lighter or heavier (the hover-thrust estimate
@@ -196,6 +241,7 @@ class CascadedController:
         self.previous_velocity_z = np.zeros(n)
         self.previous_thrust_z = np.zeros(n)
         self.started = np.zeros(n, dtype=bool)
+        self.constants = constants(vehicle, gains, dt, gravity, self.hover)
 
     def keep(self, mask: np.ndarray) -> None:
         """Drop the episodes where mask is False (batch compaction)."""
@@ -228,38 +274,12 @@ class CascadedController:
         vertical acceleration since the previous call, against the vertical thrust given then, updates the
         hover-thrust estimate first.
         """
-        g, dt = self.gains, self.dt
-        accel_z = (velocity[:, 2] - self.previous_velocity_z) / dt
-        self.hover.update(accel_z, self.previous_thrust_z, dt, self.started)
-        error_xy = target_xy - position[:, :2]
-        v_xy, speed_limited = lateral_velocity_reference(
-            error_xy, target_vxy - velocity[:, :2], self.lateral_integral, target_vxy, g
-        )
-        v_ref = np.concatenate([v_xy, v_ref_z[:, None]], axis=1)
-        error_v = v_ref - velocity
-        error_rate = np.where(self.started[:, None], (error_v - self.previous_vel_error) / dt, 0.0)
-        a_des = desired_acceleration(error_v, self.vel_integral, error_rate, g, self.gravity)
-        a_limited = limit_tilt(a_des, g)
-        z_des = a_limited / np.linalg.norm(a_limited, axis=-1, keepdims=True)
-        body_z = rotation[:, :, 2]
-        along_body_z = (a_limited * body_z).sum(-1)
-        thrust = self.mass_estimate * np.maximum(along_body_z, 0.0)
-        torque = attitude_torque(rotation, omega, desired_rotation(z_des), self.vehicle.inertia, g)
-        ctrl = mix(thrust, torque, self.vehicle)
-        thrust_high = thrust >= self.max_thrust
-        thrust_low = (a_des[:, 2] <= g.min_vertical_accel) | (along_body_z <= 0.0)
-        self.vel_integral = np.clip(
-            self.vel_integral + velocity_integral_step(error_v, a_des, a_limited, thrust_high, thrust_low, g) * dt,
-            -g.vel_integral_max,
-            g.vel_integral_max,
-        )
-        self.lateral_integral = np.where(
-            speed_limited[:, None],
-            self.lateral_integral,
-            np.clip(self.lateral_integral + error_xy * dt, -g.lateral_integral_max, g.lateral_integral_max),
-        )
-        self.previous_vel_error = error_v
-        self.previous_velocity_z = velocity[:, 2].copy()
-        self.previous_thrust_z = thrust_along_body_z(ctrl, self.vehicle) * body_z[:, 2]
-        self.started[:] = True
+        ctrl = np.empty((position.shape[0], self.vehicle.ctrl_min.shape[0]))
+        h = self.hover
+        cascade_step(
+            self.constants, *(np.ascontiguousarray(a, dtype=float) for a in (position, velocity, rotation, omega)),
+            *(np.ascontiguousarray(a, dtype=float) for a in (target_xy, target_vxy, v_ref_z)),
+            self.lateral_integral, self.vel_integral, self.previous_vel_error, self.previous_velocity_z,
+            self.previous_thrust_z, self.started, h.thrust, h.var, h.signed_ratio_lpf, ctrl,
+        )  # fmt: skip
         return ctrl

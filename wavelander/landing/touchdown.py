@@ -15,7 +15,8 @@ from typing import Any
 import numpy as np
 
 from wavelander.landing.attitude import quat_from_roll_pitch, tilt_from_quat
-from wavelander.sim.rotation import cross, mat_vec, quat_to_mat
+from wavelander.sim.kernels import gear_motion
+from wavelander.sim.rotation import quat_to_mat
 from wavelander.sim.vehicle import Vehicle
 
 
@@ -44,8 +45,12 @@ def gear_kinematics(
     position: np.ndarray, rotation: np.ndarray, velocity: np.ndarray, omega: np.ndarray, vehicle: Vehicle
 ) -> tuple[np.ndarray, np.ndarray]:
     """World position and velocity [B, 3] of the lowest landing-gear point."""
-    arm = mat_vec(rotation, np.broadcast_to(vehicle.gear_point, position.shape))
-    return position + arm, velocity + cross(mat_vec(rotation, omega), arm)
+    gear, gear_velocity = np.empty(position.shape), np.empty(position.shape)
+    gear_motion(
+        *(np.ascontiguousarray(a, dtype=float) for a in (position, rotation, velocity, omega, vehicle.gear_point)),
+        gear, gear_velocity,
+    )  # fmt: skip
+    return gear, gear_velocity
 
 
 def touchdown_metrics(

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from wavelander.sim.rotation import mat_t_vec, mat_vec
+from wavelander.sim.kernels import spheres_in_box
 from wavelander.sim.vehicle import Vehicle
 
 
@@ -23,16 +23,12 @@ def sphere_contacts(
     thickness: float,
 ) -> np.ndarray:
     """[B, S] True where a contact sphere touches the pad box (top face at the pad origin, depth thickness)."""
-    touching = np.zeros((position.shape[0], vehicle.sphere_pos.shape[0]), dtype=bool)
-    reach = (np.sqrt((vehicle.sphere_pos**2).sum(-1)) + vehicle.sphere_radius).max()
-    above = ((position - pad_position) * pad_rotation[:, :, 2]).sum(-1)
-    near = np.flatnonzero(above <= reach)
-    if near.size == 0:
-        return touching
-    centres = position[near, None, :] + mat_vec(rotation[near, None], vehicle.sphere_pos[None])
-    local = mat_t_vec(pad_rotation[near, None], centres - pad_position[near, None, :])
+    touching = np.empty((position.shape[0], vehicle.sphere_pos.shape[0]), dtype=bool)
+    reach = float((np.sqrt((vehicle.sphere_pos**2).sum(-1)) + vehicle.sphere_radius).max())
     lo = np.array([-half_size, -half_size, -thickness])
     hi = np.array([half_size, half_size, 0.0])
-    gap = local - np.clip(local, lo, hi)
-    touching[near] = (gap * gap).sum(-1) <= vehicle.sphere_radius**2
+    spheres_in_box(
+        *(np.ascontiguousarray(a, dtype=float) for a in (position, rotation, pad_position, pad_rotation)),
+        np.ascontiguousarray(vehicle.sphere_pos), np.ascontiguousarray(vehicle.sphere_radius), reach, lo, hi, touching,
+    )  # fmt: skip
     return touching

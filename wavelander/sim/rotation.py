@@ -8,31 +8,20 @@ from __future__ import annotations
 
 import numpy as np
 
+from wavelander.sim.kernels import quat_rows_to_mat
+
 
 def quat_to_mat(q: np.ndarray) -> np.ndarray:
     """Rotation matrices [..., 3, 3] of unit quaternions [..., 4]."""
-    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    m = np.empty((*q.shape[:-1], 3, 3))
-    m[..., 0, 0] = 1 - 2 * (y * y + z * z)
-    m[..., 0, 1] = 2 * (x * y - w * z)
-    m[..., 0, 2] = 2 * (x * z + w * y)
-    m[..., 1, 0] = 2 * (x * y + w * z)
-    m[..., 1, 1] = 1 - 2 * (x * x + z * z)
-    m[..., 1, 2] = 2 * (y * z - w * x)
-    m[..., 2, 0] = 2 * (x * z - w * y)
-    m[..., 2, 1] = 2 * (y * z + w * x)
-    m[..., 2, 2] = 1 - 2 * (x * x + y * y)
-    return m
+    rows = np.ascontiguousarray(q, dtype=float).reshape(-1, 4)
+    m = np.empty((rows.shape[0], 3, 3))
+    quat_rows_to_mat(rows, m)
+    return m.reshape(*q.shape[:-1], 3, 3)
 
 
 def mat_vec(m: np.ndarray, v: np.ndarray) -> np.ndarray:
     """m @ v for stacks [..., 3, 3] and [..., 3] (broadcasting)."""
     return (m * v[..., None, :]).sum(-1)
-
-
-def mat_t_vec(m: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """m^T @ v for stacks [..., 3, 3] and [..., 3] (broadcasting)."""
-    return (np.swapaxes(m, -1, -2) * v[..., None, :]).sum(-1)
 
 
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:

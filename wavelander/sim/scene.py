@@ -12,7 +12,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from wavelander.sim.rotation import mat_vec, quat_to_mat
+from wavelander.sim.kernels import free_body_state, rotor_wrench
 from wavelander.sim.vehicle import Vehicle
 
 
@@ -66,6 +66,7 @@ class BatchScene:
         self.qvel = self.data.qvel.reshape(n, 6)
         self.xfrc = self.data.xfrc_applied[1 : n + 1]
         self.gravity = float(-self.model.opt.gravity[2])
+        self.allocation = np.ascontiguousarray(vehicle.allocation)
 
     def set_state(self, qpos: np.ndarray, qvel: np.ndarray) -> None:
         """Set free-joint positions [B, 7] (x, y, z, quaternion) and velocities [B, 6] (world linear, body angular)."""
@@ -79,24 +80,18 @@ class BatchScene:
 
     def state(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Body-origin position [B, 3], rotation [B, 3, 3], world velocity [B, 3], body angular velocity [B, 3]."""
-        quat = self.qpos[:, 3:]
-        quat = quat / np.sqrt((quat * quat).sum(-1, keepdims=True))
-        return self.qpos[:, :3].copy(), quat_to_mat(quat), self.qvel[:, :3].copy(), self.qvel[:, 3:].copy()
+        position, velocity, omega = np.empty((self.n, 3)), np.empty((self.n, 3)), np.empty((self.n, 3))
+        rotation = np.empty((self.n, 3, 3))
+        free_body_state(self.qpos, self.qvel, position, rotation, velocity, omega)
+        return position, rotation, velocity, omega
 
     def apply(self, ctrl: np.ndarray, rotation: np.ndarray) -> None:
         """Rotor commands [B, nu] as the equivalent world wrench about each centre of mass."""
-        wrench = _wrench(ctrl, self.vehicle.allocation)
-        self.xfrc[:, :3] = rotation[:, :, 2] * wrench[:, :1]
-        self.xfrc[:, 3:] = mat_vec(rotation, wrench[:, 1:])
+        rotor_wrench(
+            np.ascontiguousarray(ctrl, dtype=float), np.ascontiguousarray(rotation, dtype=float), self.allocation, self.xfrc
+        )
 
     def step(self) -> None:
         """One mj_step of every model in the batch."""
         mujoco.mj_step(self.model, self.data)
 
-
-def _wrench(ctrl: np.ndarray, allocation: np.ndarray) -> np.ndarray:
-    """[B, 4] thrust and body torque, summed actuator by actuator so each row depends on its own commands only."""
-    out = np.zeros((ctrl.shape[0], allocation.shape[0]))
-    for j in range(allocation.shape[1]):
-        out += ctrl[:, j, None] * allocation[:, j]
-    return out

@@ -1,0 +1,121 @@
+"""Compiled (numba) row loops for the per-physics-step geometry of the batched scene.
+
+At the evaluation's batch sizes the NumPy forms of these stages cost far more in interpreter and array-pass
+overhead than in arithmetic, so each one is a single loop over the rows here. Every kernel does the NumPy form's
+arithmetic in the same order (sums over a last axis of 3 or 4 left to right, as NumPy's own reduction does, and no
+fused multiply-add), so it gives the same bits; tests/test_sim_kernels.py checks that against the NumPy forms.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+jit = numba.njit(cache=True, nogil=True)
+"""Compile once per machine (cached beside the module), release the GIL, and keep IEEE arithmetic (no fastmath)."""
+
+
+@jit
+def quat_rows_to_mat(q: np.ndarray, out: np.ndarray) -> None:
+    """Rotation matrices out [N, 3, 3] of unit quaternions q [N, 4] (w, x, y, z)."""
+    for b in range(q.shape[0]):
+        w, x, y, z = q[b, 0], q[b, 1], q[b, 2], q[b, 3]
+        out[b, 0, 0] = 1 - 2 * (y * y + z * z)
+        out[b, 0, 1] = 2 * (x * y - w * z)
+        out[b, 0, 2] = 2 * (x * z + w * y)
+        out[b, 1, 0] = 2 * (x * y + w * z)
+        out[b, 1, 1] = 1 - 2 * (x * x + z * z)
+        out[b, 1, 2] = 2 * (y * z - w * x)
+        out[b, 2, 0] = 2 * (x * z - w * y)
+        out[b, 2, 1] = 2 * (y * z + w * x)
+        out[b, 2, 2] = 1 - 2 * (x * x + y * y)
+
+
+@jit
+def free_body_state(
+    qpos: np.ndarray, qvel: np.ndarray, position: np.ndarray, rotation: np.ndarray, velocity: np.ndarray,
+    omega: np.ndarray,
+) -> None:  # fmt: skip
+    """Position, rotation (from the renormalised quaternion), world velocity and body rate of free joints."""
+    quat = np.empty((qpos.shape[0], 4))
+    for b in range(qpos.shape[0]):
+        norm = np.sqrt(
+            qpos[b, 3] * qpos[b, 3] + qpos[b, 4] * qpos[b, 4] + qpos[b, 5] * qpos[b, 5] + qpos[b, 6] * qpos[b, 6]
+        )
+        for i in range(4):
+            quat[b, i] = qpos[b, 3 + i] / norm
+        for i in range(3):
+            position[b, i] = qpos[b, i]
+            velocity[b, i] = qvel[b, i]
+            omega[b, i] = qvel[b, 3 + i]
+    quat_rows_to_mat(quat, rotation)
+
+
+@jit
+def rotor_wrench(ctrl: np.ndarray, rotation: np.ndarray, allocation: np.ndarray, xfrc: np.ndarray) -> None:
+    """World force and torque xfrc [B, 6] of rotor commands ctrl [B, nu], summed actuator by actuator."""
+    wrench = np.empty(allocation.shape[0])
+    for b in range(ctrl.shape[0]):
+        for k in range(allocation.shape[0]):
+            total = 0.0
+            for j in range(allocation.shape[1]):
+                total += ctrl[b, j] * allocation[k, j]
+            wrench[k] = total
+        for i in range(3):
+            xfrc[b, i] = rotation[b, i, 2] * wrench[0]
+            xfrc[b, 3 + i] = rotation[b, i, 0] * wrench[1] + rotation[b, i, 1] * wrench[2] + rotation[b, i, 2] * wrench[3]
+
+
+@jit
+def gear_motion(
+    position: np.ndarray, rotation: np.ndarray, velocity: np.ndarray, omega: np.ndarray, point: np.ndarray,
+    gear: np.ndarray, gear_velocity: np.ndarray,
+) -> None:  # fmt: skip
+    """World position and velocity [B, 3] of the body-frame point `point` [3]: p + R r and v + (R w) x (R r)."""
+    arm = np.empty(3)
+    spin = np.empty(3)
+    for b in range(position.shape[0]):
+        for i in range(3):
+            arm[i] = rotation[b, i, 0] * point[0] + rotation[b, i, 1] * point[1] + rotation[b, i, 2] * point[2]
+            spin[i] = rotation[b, i, 0] * omega[b, 0] + rotation[b, i, 1] * omega[b, 1] + rotation[b, i, 2] * omega[b, 2]
+            gear[b, i] = position[b, i] + arm[i]
+        gear_velocity[b, 0] = velocity[b, 0] + (spin[1] * arm[2] - spin[2] * arm[1])
+        gear_velocity[b, 1] = velocity[b, 1] + (spin[2] * arm[0] - spin[0] * arm[2])
+        gear_velocity[b, 2] = velocity[b, 2] + (spin[0] * arm[1] - spin[1] * arm[0])
+
+
+@jit
+def spheres_in_box(
+    position: np.ndarray, rotation: np.ndarray, pad_position: np.ndarray, pad_rotation: np.ndarray,
+    sphere_pos: np.ndarray, sphere_radius: np.ndarray, reach: float, lo: np.ndarray, hi: np.ndarray,
+    touching: np.ndarray,
+) -> None:  # fmt: skip
+    """touching [B, S]: sphere centre within its radius of the pad box, tested only where the body origin is
+    within `reach` of the pad plane (False elsewhere)."""
+    delta = np.empty(3)
+    for b in range(position.shape[0]):
+        above = (
+            (position[b, 0] - pad_position[b, 0]) * pad_rotation[b, 0, 2]
+            + (position[b, 1] - pad_position[b, 1]) * pad_rotation[b, 1, 2]
+            + (position[b, 2] - pad_position[b, 2]) * pad_rotation[b, 2, 2]
+        )
+        for s in range(sphere_pos.shape[0]):
+            touching[b, s] = False
+        if not above <= reach:
+            continue
+        for s in range(sphere_pos.shape[0]):
+            for i in range(3):
+                arm = (
+                    rotation[b, i, 0] * sphere_pos[s, 0]
+                    + rotation[b, i, 1] * sphere_pos[s, 1]
+                    + rotation[b, i, 2] * sphere_pos[s, 2]
+                )
+                delta[i] = position[b, i] + arm - pad_position[b, i]
+            gap2 = 0.0
+            for i in range(3):
+                local = pad_rotation[b, 0, i] * delta[0] + pad_rotation[b, 1, i] * delta[1] + pad_rotation[b, 2, i] * delta[2]
+                clipped = lo[i] if local < lo[i] else local
+                clipped = hi[i] if clipped > hi[i] else clipped
+                gap = local - clipped
+                gap2 = gap * gap if i == 0 else gap2 + gap * gap
+            touching[b, s] = gap2 <= sphere_radius[s] * sphere_radius[s]
