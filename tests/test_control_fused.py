@@ -27,7 +27,9 @@ def _numpy_step(c: CascadedController, position, velocity, rotation, omega, targ
     g, dt = c.gains, c.dt
     c.hover.update((velocity[:, 2] - c.previous_velocity_z) / dt, c.previous_thrust_z, dt, c.started)
     error_xy = target_xy - position[:, :2]
-    v_xy, limited = lateral_velocity_reference(error_xy, target_vxy - velocity[:, :2], c.lateral_integral, target_vxy, g)
+    v_xy, limited = lateral_velocity_reference(
+        error_xy, target_vxy - velocity[:, :2], c.lateral_integral, target_vxy, g
+    )
     error_v = np.concatenate([v_xy, v_ref_z[:, None]], axis=1) - velocity
     error_rate = np.where(c.started[:, None], (error_v - c.previous_vel_error) / dt, 0.0)
     a_des = desired_acceleration(error_v, c.vel_integral, error_rate, g, c.gravity)

@@ -83,8 +83,9 @@ class EvalConfig:
     compact_fraction: float = bounded(0.5, ge=0.0, lt=1.0)
     """Rebuild a batch without its finished episodes once fewer than this fraction are still flying (0 = never)."""
     threads: int = bounded(0, ge=0)
-    """Worker threads running batches concurrently (0 = one per CPU core); each vehicle is at least one batch.
-    mj_step and NumPy release the GIL while they compute; results do not depend on the count."""
+    """Worker processes running batches concurrently (0 = one per CPU core, 1 = all in this process); each vehicle
+    is at least one batch. Processes rather than threads, because a batch's per-step work is largely Python; the
+    name stays for existing overrides. Results do not depend on the count."""
     traces: int = bounded(0, ge=0)
     """Write per-step traces of the first K seeds and the policy-behaviour figure."""
     constant: ConstantStrategyConfig = field(default_factory=ConstantStrategyConfig)

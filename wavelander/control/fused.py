@@ -111,12 +111,11 @@ def _largest_step(base: np.ndarray, direction: np.ndarray, lo: np.ndarray, hi: n
 
 
 @jit
-def _mix(c: Constants, thrust: float, torque: np.ndarray, ctrl: np.ndarray) -> None:
-    """cascade.mix of one row into ctrl [nu]."""
+def _mix(c: Constants, thrust: float, torque: np.ndarray, ctrl: np.ndarray, scratch: np.ndarray) -> None:
+    """cascade.mix of one row into ctrl [nu] (scratch [2, nu] holds the working commands)."""
     inv = c.allocation_inverse
     nu = inv.shape[0]
-    base = np.empty(nu)
-    direction = np.empty(nu)
+    base, direction = scratch[0], scratch[1]
     collective = _clip(thrust, 0.0, c.max_thrust)
     for j in range(nu):
         base[j] = collective * inv[j, 0]
@@ -147,11 +146,13 @@ def _normalise(v: np.ndarray) -> None:
 
 
 @jit
-def _torque(c: Constants, rotation: np.ndarray, omega: np.ndarray, z_des: np.ndarray, tau: np.ndarray) -> None:
-    """cascade.attitude_torque with cascade.desired_rotation(z_des) of one row into tau [3]."""
-    x_c = np.array([1.0, 0.0, 0.0])
-    des = np.empty((3, 3))
-    x, y = np.empty(3), np.empty(3)
+def _torque(
+    c: Constants, rotation: np.ndarray, omega: np.ndarray, z_des: np.ndarray, tau: np.ndarray, scratch: np.ndarray
+) -> None:
+    """cascade.attitude_torque with cascade.desired_rotation(z_des) of one row into tau [3] (scratch [13, 3])."""
+    x_c, x, y, e_r, alpha, jw, gyro = scratch[0], scratch[1], scratch[2], scratch[3], scratch[4], scratch[5], scratch[6]
+    des, m = scratch[7:10], scratch[10:13]
+    x_c[0], x_c[1], x_c[2] = 1.0, 0.0, 0.0
     _cross(z_des, x_c, y)
     _normalise(y)
     _cross(y, z_des, x)
@@ -159,18 +160,15 @@ def _torque(c: Constants, rotation: np.ndarray, omega: np.ndarray, z_des: np.nda
         des[i, 0] = x[i]
         des[i, 1] = y[i]
         des[i, 2] = z_des[i]
-    m = np.empty((3, 3))
     for i in range(3):
         for k in range(3):
             m[i, k] = des[0, i] * rotation[0, k] + des[1, i] * rotation[1, k] + des[2, i] * rotation[2, k]
-    e_r = np.array([0.5 * (m[2, 1] - m[1, 2]), 0.5 * (m[0, 2] - m[2, 0]), 0.5 * (m[1, 0] - m[0, 1])])
+    e_r[0], e_r[1], e_r[2] = 0.5 * (m[2, 1] - m[1, 2]), 0.5 * (m[0, 2] - m[2, 0]), 0.5 * (m[1, 0] - m[0, 1])
     j = c.inertia
-    alpha, jw = np.empty(3), np.empty(3)
     for i in range(3):
         alpha[i] = -c.att_kr[i] * e_r[i] - c.att_kw[i] * omega[i]
     for i in range(3):
         jw[i] = j[i, 0] * omega[0] + j[i, 1] * omega[1] + j[i, 2] * omega[2]
-    gyro = np.empty(3)
     _cross(omega, jw, gyro)
     for i in range(3):
         tau[i] = j[i, 0] * alpha[0] + j[i, 1] * alpha[1] + j[i, 2] * alpha[2] + gyro[i]
@@ -189,6 +187,7 @@ def cascade_step(
     dt = c.dt
     v_ref, error_v, a_des = np.empty(3), np.empty(3), np.empty(3)
     a_lim, z_des, tau = np.empty(3), np.empty(3), np.empty(3)
+    torque_scratch, mix_scratch = np.empty((13, 3)), np.empty((2, ctrl.shape[1]))
     for b in range(position.shape[0]):
         if c.hover_enabled and started[b]:
             accel_z = (velocity[b, 2] - previous_velocity_z[b]) / dt
@@ -215,8 +214,8 @@ def cascade_step(
             z_des[i] = a_lim[i] / norm
         along = a_lim[0] * rotation[b, 0, 2] + a_lim[1] * rotation[b, 1, 2] + a_lim[2] * rotation[b, 2, 2]
         thrust = estimate[b] / c.gravity * _max(along, 0.0)
-        _torque(c, rotation[b], omega[b], z_des, tau)
-        _mix(c, thrust, tau, ctrl[b])
+        _torque(c, rotation[b], omega[b], z_des, tau, torque_scratch)
+        _mix(c, thrust, tau, ctrl[b], mix_scratch)
         high = thrust >= c.max_thrust
         low = a_des[2] <= c.min_vertical_accel or along <= 0.0
         for i in range(3):

@@ -1,9 +1,9 @@
 """The paired-seed MuJoCo evaluation grid of vertical strategies (stage `evaluate`) and its table.
 
 Cells are vehicle x wave x strategy; `eval=paper` (or `--grid paper`) is the paper's grid. All episodes of one
-vehicle run in lock-step batches; each finished episode is appended to episodes.csv at once, so an interrupted
-grid keeps what it finished. At the end the file is rewritten sorted, and summary.json, table.md and the figures
-are written before anything is logged to MLflow.
+vehicle run in lock-step batches, the batches in worker processes (wavelander.evaluation.workers); each finished
+episode is appended to episodes.csv at once, so an interrupted grid keeps what it finished. At the end the file is
+rewritten sorted, and summary.json, table.md and the figures are written before anything is logged to MLflow.
 """
 
 from __future__ import annotations
@@ -11,10 +11,8 @@ from __future__ import annotations
 import csv
 import math
 import os
-import threading
 import time
-from collections.abc import Mapping
-from concurrent.futures import ThreadPoolExecutor
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -30,6 +28,7 @@ from wavelander.evaluation.metrics import paired_test, summarise_cell
 from wavelander.evaluation.protocol import EPISODE_FIELDS, EpisodeSpec, Trace, simulate
 from wavelander.evaluation.strategies import DISPLAY_NAMES, STRATEGIES, check_strategies
 from wavelander.evaluation.strategies.oracle import add_oracle_fraction
+from wavelander.evaluation.workers import run_in_processes
 from wavelander.landing.episode import check_rates, initial_conditions
 from wavelander.landing.policy import load_policy
 from wavelander.motion.platform import episode_motion
@@ -104,8 +103,6 @@ def run_grid(
         units += [(vehicle_cfg, specs[k : k + size]) for k in range(0, len(specs), size)]
     rows: list[dict] = []
     traces: list[Trace] = []
-    lock = threading.Lock()
-    stop = threading.Event()
     path = out_dir / "episodes.csv"
     started = time.perf_counter()
     with (
@@ -125,36 +122,30 @@ def run_grid(
         task = progress.add_task("episodes", total=sum(len(chunk) for _, chunk in units))
 
         def finish(finished: list[dict]) -> None:
-            with lock:
-                for row in finished:
-                    writer.writerow({k: _csv_value(v) for k, v in row.items()})
-                handle.flush()
-                rows.extend(finished)
-                progress.advance(task, len(finished))
+            for row in finished:
+                writer.writerow({k: _csv_value(v) for k, v in row.items()})
+            handle.flush()
+            rows.extend(finished)
+            progress.advance(task, len(finished))
 
-        def run(unit: tuple[VehicleConfig, list[EpisodeSpec]]) -> None:
-            vehicle_cfg, chunk = unit
+        def run(index: int, on_finish: Callable[[list[dict]], None], stop: Any) -> list[Trace]:
+            vehicle_cfg, chunk = units[index]
             shared = {s: policy.fresh() for s in e.strategies if policy is not None and STRATEGIES[s].needs_policy}
             chunk_traces = {j: Trace(spec) for j, spec in enumerate(chunk) if spec.seed < e.traces}
             simulate(
-                chunk, config, loaded[vehicle_cfg.name], vehicle_cfg, tracks, starts, shared, finish, chunk_traces, stop
-            )
-            with lock:
-                traces.extend(chunk_traces.values())
+                chunk, config, loaded[vehicle_cfg.name], vehicle_cfg, tracks, starts, shared, on_finish, chunk_traces,
+                stop,
+            )  # fmt: skip
+            return list(chunk_traces.values())
 
         workers = min(e.threads or os.cpu_count() or 1, len(units))
         if workers <= 1:
-            for unit in units:
-                run(unit)
+            for index in range(len(units)):
+                traces += run(index, finish, None)
         else:
-            with ThreadPoolExecutor(workers) as pool:
-                futures = [pool.submit(run, unit) for unit in units]
-                try:
-                    for future in futures:
-                        future.result()
-                except BaseException:
-                    stop.set()
-                    raise
+            total = sum(len(chunk) for _, chunk in units)
+            for unit_traces in run_in_processes(run, len(units), total, workers, finish):
+                traces += unit_traces
     wall = time.perf_counter() - started
     rows.sort(key=_sort_key)
     with atomic.atomic_open(path, newline="") as out:

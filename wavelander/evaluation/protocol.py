@@ -9,6 +9,7 @@ control rate, cascaded controller, one mj_step for the whole batch.
 
 from __future__ import annotations
 
+import multiprocessing.synchronize
 import threading
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -221,7 +222,7 @@ def simulate(
     shared: Mapping[str, object],
     on_finish: Callable[[list[dict]], None],
     traces: dict[int, Trace] | None = None,
-    stop: threading.Event | None = None,
+    stop: threading.Event | multiprocessing.synchronize.Event | None = None,
     pad_velocity: np.ndarray | None = None,
 ) -> None:
     """Run the episodes `specs` of one vehicle to touchdown or time-out, reporting each finished episode's row.

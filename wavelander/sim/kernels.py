@@ -63,7 +63,9 @@ def rotor_wrench(ctrl: np.ndarray, rotation: np.ndarray, allocation: np.ndarray,
             wrench[k] = total
         for i in range(3):
             xfrc[b, i] = rotation[b, i, 2] * wrench[0]
-            xfrc[b, 3 + i] = rotation[b, i, 0] * wrench[1] + rotation[b, i, 1] * wrench[2] + rotation[b, i, 2] * wrench[3]
+            xfrc[b, 3 + i] = (
+                rotation[b, i, 0] * wrench[1] + rotation[b, i, 1] * wrench[2] + rotation[b, i, 2] * wrench[3]
+            )
 
 
 @jit
@@ -77,7 +79,9 @@ def gear_motion(
     for b in range(position.shape[0]):
         for i in range(3):
             arm[i] = rotation[b, i, 0] * point[0] + rotation[b, i, 1] * point[1] + rotation[b, i, 2] * point[2]
-            spin[i] = rotation[b, i, 0] * omega[b, 0] + rotation[b, i, 1] * omega[b, 1] + rotation[b, i, 2] * omega[b, 2]
+            spin[i] = (
+                rotation[b, i, 0] * omega[b, 0] + rotation[b, i, 1] * omega[b, 1] + rotation[b, i, 2] * omega[b, 2]
+            )
             gear[b, i] = position[b, i] + arm[i]
         gear_velocity[b, 0] = velocity[b, 0] + (spin[1] * arm[2] - spin[2] * arm[1])
         gear_velocity[b, 1] = velocity[b, 1] + (spin[2] * arm[0] - spin[0] * arm[2])
@@ -113,7 +117,11 @@ def spheres_in_box(
                 delta[i] = position[b, i] + arm - pad_position[b, i]
             gap2 = 0.0
             for i in range(3):
-                local = pad_rotation[b, 0, i] * delta[0] + pad_rotation[b, 1, i] * delta[1] + pad_rotation[b, 2, i] * delta[2]
+                local = (
+                    pad_rotation[b, 0, i] * delta[0]
+                    + pad_rotation[b, 1, i] * delta[1]
+                    + pad_rotation[b, 2, i] * delta[2]
+                )
                 clipped = lo[i] if local < lo[i] else local
                 clipped = hi[i] if clipped > hi[i] else clipped
                 gap = local - clipped

@@ -88,10 +88,12 @@ class BatchScene:
     def apply(self, ctrl: np.ndarray, rotation: np.ndarray) -> None:
         """Rotor commands [B, nu] as the equivalent world wrench about each centre of mass."""
         rotor_wrench(
-            np.ascontiguousarray(ctrl, dtype=float), np.ascontiguousarray(rotation, dtype=float), self.allocation, self.xfrc
+            np.ascontiguousarray(ctrl, dtype=float),
+            np.ascontiguousarray(rotation, dtype=float),
+            self.allocation,
+            self.xfrc,
         )
 
     def step(self) -> None:
         """One mj_step of every model in the batch."""
         mujoco.mj_step(self.model, self.data)
-
