@@ -14,6 +14,9 @@ do not wind up under saturation, as in PX4's PositionControl::_velocityControl: 
 stops while the thrust is at a limit and the error pushes further into it (conditional integration); the
 horizontal one is fed back the part of the acceleration the tilt limit cut (back-calculation, gain 2 / kp,
 Rundqwist 1990); the lateral position integral stops while the lateral speed limit is active.
+
+The stages below state the controller; CascadedController runs them fused into one compiled pass over the rows
+(wavelander.control.fused), which tests/test_control_fused.py checks against them bit for bit.
 """
 
 from __future__ import annotations
@@ -224,9 +227,9 @@ def constants(vehicle: Vehicle, gains: Gains, dt: float, gravity: float, hover: 
 
 
 class CascadedController:
-    """Integrator and estimator state of B episodes and the full cascade from vehicle and pad state to actuator
-    commands. `vehicle` is the nominal vehicle; the true one may be lighter or heavier (the hover-thrust estimate
-    learns by how much)."""
+    """Integrator and estimator state of B episodes and the full cascade (compiled, wavelander.control.fused) from
+    vehicle and pad state to actuator commands. `vehicle` is the nominal vehicle; the true one may be lighter or
+    heavier (the hover-thrust estimate learns by how much)."""
 
     def __init__(self, vehicle: Vehicle, gains: Gains, n: int, dt: float, gravity: float = 9.81) -> None:
         self.vehicle = vehicle

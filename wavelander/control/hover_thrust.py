@@ -90,7 +90,8 @@ class HoverThrustEstimator:
     def update(self, accel_z: np.ndarray, thrust_z: np.ndarray, dt: float, active: np.ndarray) -> None:
         """Predict over dt, then fuse the measured vertical acceleration accel_z [B] (m/s^2, up) that the
         vertical thrust thrust_z [B] (N, up, as given by the actuators) produced over that step; only the
-        episodes where active [B] is True (those that have flown a step) change."""
+        episodes where active [B] is True (those that have flown a step) change. The controller runs this update
+        fused into its compiled step (wavelander.control.fused), checked against this one bit for bit."""
         g = self.gravity
         if not self.enabled or not active.any():
             return
