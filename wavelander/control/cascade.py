@@ -33,6 +33,7 @@ from wavelander.control.hover_thrust import (
     HoverThrustEstimator,
     HoverThrustSettings,
 )
+from wavelander.sim.kernels import floats
 from wavelander.sim.rotation import cross, mat_vec
 from wavelander.sim.vehicle import Vehicle
 
@@ -208,11 +209,11 @@ def constants(vehicle: Vehicle, gains: Gains, dt: float, gravity: float, hover: 
         tan_tilt_limit=gains.tan_tilt_limit,
         min_vertical_accel=float(gains.min_vertical_accel),
         max_thrust=max_collective_thrust(vehicle),
-        inertia=np.ascontiguousarray(vehicle.inertia),
-        allocation_thrust=np.ascontiguousarray(vehicle.allocation[0]),
-        allocation_inverse=np.ascontiguousarray(vehicle.allocation_inverse),
-        ctrl_min=np.ascontiguousarray(vehicle.ctrl_min),
-        ctrl_max=np.ascontiguousarray(vehicle.ctrl_max),
+        inertia=floats(vehicle.inertia),
+        allocation_thrust=floats(vehicle.allocation[0]),
+        allocation_inverse=floats(vehicle.allocation_inverse),
+        ctrl_min=floats(vehicle.ctrl_min),
+        ctrl_max=floats(vehicle.ctrl_max),
         hover_enabled=bool(hover.enabled),
         hover_gravity=float(hover.gravity),
         hover_process_var=float(hover.process_var),
@@ -280,8 +281,8 @@ class CascadedController:
         ctrl = np.empty((position.shape[0], self.vehicle.ctrl_min.shape[0]))
         h = self.hover
         cascade_step(
-            self.constants, *(np.ascontiguousarray(a, dtype=float) for a in (position, velocity, rotation, omega)),
-            *(np.ascontiguousarray(a, dtype=float) for a in (target_xy, target_vxy, v_ref_z)),
+            self.constants, floats(position), floats(velocity), floats(rotation), floats(omega), floats(target_xy),
+            floats(target_vxy), floats(v_ref_z),
             self.lateral_integral, self.vel_integral, self.previous_vel_error, self.previous_velocity_z,
             self.previous_thrust_z, self.started, h.thrust, h.var, h.signed_ratio_lpf, ctrl,
         )  # fmt: skip

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from wavelander.landing.attitude import quat_from_roll_pitch, tilt_from_quat
-from wavelander.sim.kernels import gear_motion
+from wavelander.sim.kernels import floats, gear_motion
 from wavelander.sim.rotation import quat_to_mat
 from wavelander.sim.vehicle import Vehicle
 
@@ -47,8 +47,8 @@ def gear_kinematics(
     """World position and velocity [B, 3] of the lowest landing-gear point."""
     gear, gear_velocity = np.empty(position.shape), np.empty(position.shape)
     gear_motion(
-        *(np.ascontiguousarray(a, dtype=float) for a in (position, rotation, velocity, omega, vehicle.gear_point)),
-        gear, gear_velocity,
+        floats(position), floats(rotation), floats(velocity), floats(omega), floats(vehicle.gear_point), gear,
+        gear_velocity,
     )  # fmt: skip
     return gear, gear_velocity
 

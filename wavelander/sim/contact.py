@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from wavelander.sim.kernels import spheres_in_box
+from wavelander.sim.kernels import floats, spheres_in_box
 from wavelander.sim.vehicle import Vehicle
 
 
@@ -28,7 +28,7 @@ def sphere_contacts(
     lo = np.array([-half_size, -half_size, -thickness])
     hi = np.array([half_size, half_size, 0.0])
     spheres_in_box(
-        *(np.ascontiguousarray(a, dtype=float) for a in (position, rotation, pad_position, pad_rotation)),
-        np.ascontiguousarray(vehicle.sphere_pos), np.ascontiguousarray(vehicle.sphere_radius), reach, lo, hi, touching,
+        floats(position), floats(rotation), floats(pad_position), floats(pad_rotation), floats(vehicle.sphere_pos),
+        floats(vehicle.sphere_radius), reach, lo, hi, touching,
     )  # fmt: skip
     return touching

@@ -8,11 +8,24 @@ fused multiply-add), so it gives the same bits; tests/test_sim_kernels.py checks
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any, TypeVar, cast
+
 import numba
 import numpy as np
 
-jit = numba.njit(cache=True, nogil=True)
-"""Compile once per machine (cached beside the module), release the GIL, and keep IEEE arithmetic (no fastmath)."""
+F = TypeVar("F", bound=Callable[..., Any])
+
+
+def jit(function: F) -> F:
+    """Compile once per machine (cached beside the module), release the GIL, keep IEEE arithmetic (no fastmath);
+    typed as the plain function, so that callers are checked against its signature."""
+    return cast(F, numba.njit(cache=True, nogil=True)(function))
+
+
+def floats(a: Any) -> np.ndarray:
+    """a as a C-contiguous float64 array (a view where it already is one): what the kernels take."""
+    return np.ascontiguousarray(a, dtype=float)
 
 
 @jit

@@ -8,12 +8,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from wavelander.sim.kernels import quat_rows_to_mat
+from wavelander.sim.kernels import floats, quat_rows_to_mat
 
 
 def quat_to_mat(q: np.ndarray) -> np.ndarray:
     """Rotation matrices [..., 3, 3] of unit quaternions [..., 4]."""
-    rows = np.ascontiguousarray(q, dtype=float).reshape(-1, 4)
+    rows = floats(q).reshape(-1, 4)
     m = np.empty((rows.shape[0], 3, 3))
     quat_rows_to_mat(rows, m)
     return m.reshape(*q.shape[:-1], 3, 3)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from wavelander.sim.kernels import free_body_state, rotor_wrench
+from wavelander.sim.kernels import floats, free_body_state, rotor_wrench
 from wavelander.sim.vehicle import Vehicle
 
 
@@ -66,7 +66,7 @@ class BatchScene:
         self.qvel = self.data.qvel.reshape(n, 6)
         self.xfrc = self.data.xfrc_applied[1 : n + 1]
         self.gravity = float(-self.model.opt.gravity[2])
-        self.allocation = np.ascontiguousarray(vehicle.allocation)
+        self.allocation = floats(vehicle.allocation)
 
     def set_state(self, qpos: np.ndarray, qvel: np.ndarray) -> None:
         """Set free-joint positions [B, 7] (x, y, z, quaternion) and velocities [B, 6] (world linear, body angular)."""
@@ -87,12 +87,7 @@ class BatchScene:
 
     def apply(self, ctrl: np.ndarray, rotation: np.ndarray) -> None:
         """Rotor commands [B, nu] as the equivalent world wrench about each centre of mass."""
-        rotor_wrench(
-            np.ascontiguousarray(ctrl, dtype=float),
-            np.ascontiguousarray(rotation, dtype=float),
-            self.allocation,
-            self.xfrc,
-        )
+        rotor_wrench(floats(ctrl), floats(rotation), self.allocation, self.xfrc)
 
     def step(self) -> None:
         """One mj_step of every model in the batch."""
