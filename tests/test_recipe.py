@@ -17,7 +17,8 @@ def test_the_papers_setup_is_unchanged_by_the_recipe() -> None:
 
 def test_experiment_recommended_sets_the_swept_choices_on_top_of_the_cpu_preset() -> None:
     config = compose(stage_overrides("train", ["experiment=recommended", "device=cpu"]))
-    assert config.ppo.name == "cpu" and config.ppo.gamma == 0.999 and config.ppo.max_iterations == 150
+    assert config.ppo.name == "cpu" and config.ppo.gamma == 0.999 and config.ppo.max_iterations == 300
+    assert config.ppo.select_checkpoint == "bounds" and compose(["ppo=cpu"]).ppo.select_checkpoint == "training"
     assert config.env.episode_length_s == 30.0
     assert (config.reward.name, config.reward.sigma_td_theta, config.reward.w_time) == ("recommended", 0.06, 0.5)
 

@@ -5,7 +5,8 @@
   descent's 0.46 on the same 256 seeded episodes. A run that learns only to retreat from tilted pads ends below
   constant descent and fails.
 - The recommended recipe (experiment=recommended): on the paper's bounds (30/40/60deg) flown in the training env,
-  its exported policy's mean success beats the wait-for-calm rule's on the same seeds (docs/experiments/).
+  its exported policy (the checkpoint it selects on those bounds) has a higher mean success than the wait-for-calm
+  rule on the validation seeds (docs/experiments/).
 """
 
 from __future__ import annotations

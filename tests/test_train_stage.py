@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import json
 from pathlib import Path
 
@@ -12,7 +13,7 @@ from typer.testing import CliRunner
 from wavelander.cli.main import app
 
 from wavelander.config import compose
-from wavelander.errors import CheckpointError
+from wavelander.errors import CheckpointError, ConfigError
 from wavelander.runtime.registry import run_stage, stage_overrides
 from wavelander.training.checkpoint import load_checkpoint, periodic_checkpoints
 from wavelander.training.trainer import Trainer
@@ -131,3 +132,31 @@ def test_an_interrupted_run_keeps_its_checkpoints_and_resumes(
     assert not list((cut / "checkpoints").glob(".*tmp*"))
     resumed = train(isolated, "ppo.max_iterations=3", f"resume={cut}")
     assert [p.name for p in periodic_checkpoints(resumed)] == ["model_1.pt", "model_2.pt"]
+
+
+def test_selecting_on_the_bounds_exports_the_candidate_with_the_best_mean_bound_success(isolated: list[str]) -> None:
+    run = train(
+        isolated,
+        "ppo.max_iterations=4",
+        "ppo.select_checkpoint=bounds",
+        "ppo.select_episodes=8",
+        "ppo.validation_waves=[30deg,60deg]",
+        "env.episode_length_s=2",
+    )
+    with (run / "selection.csv").open() as handle:
+        rows = list(csv.DictReader(handle))
+    # the ramp ends at 0.2 x 4 iterations: model_1 .. model_3, then best.pt
+    assert [row["checkpoint"] for row in rows] == ["model_1.pt", "model_2.pt", "model_3.pt", "best.pt"]
+    for row in rows:
+        assert float(row["mean"]) == pytest.approx((float(row["success_30deg"]) + float(row["success_60deg"])) / 2)
+    chosen = [row for row in rows if row["chosen"] == "1"]
+    assert len(chosen) == 1 and float(chosen[0]["mean"]) == max(float(row["mean"]) for row in rows)
+    summary = json.loads((run / "training_summary.json").read_text())
+    assert summary["exported_from"].endswith(chosen[0]["checkpoint"])
+    assert summary["exported_iteration"] == int(chosen[0]["iteration"])
+    assert summary["bounds"]["60deg"]["policy"] == pytest.approx(float(chosen[0]["success_60deg"]), abs=1e-4)
+
+
+def test_an_unknown_selection_rule_is_refused_at_compose_time() -> None:
+    with pytest.raises(ConfigError, match="select_checkpoint"):
+        compose(["ppo.select_checkpoint=newest"])

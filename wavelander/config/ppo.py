@@ -66,6 +66,13 @@ class PPOConfig:
     validation_waves: list[str] = field(default_factory=lambda: ["30deg", "40deg", "60deg"])
     """Wave presets also flown in every validation round (the paper's bounds), next to the wait-for-calm rule and
     constant descent on the same seeds, so that a run shows when it passes them; [] flies none."""
+    select_checkpoint: str = "training"
+    """Which checkpoint the run exports. training: best.pt, the best validation round under the training
+    distribution (the paper's choice). bounds: once training ends, every checkpoint saved after the tilt curriculum
+    reached the full bound (and best.pt) flies select_episodes seeded episodes on each of validation_waves in the
+    training env; the highest mean success is exported (selection.csv lists them all)."""
+    select_episodes: int = bounded(1024, ge=1)
+    """Seeded episodes per validation wave and checkpoint when select_checkpoint is bounds."""
     torch_threads: int = bounded(0, ge=0)
     """torch intra-op threads on the CPU (0 = torch's default)."""
     mixed_precision: bool = False
@@ -74,7 +81,11 @@ class PPOConfig:
     """torch.compile mode of actor and critic handed to rsl-rl ('default' or None for eager)."""
 
     def check(self) -> tuple[list[str], str] | None:
-        """The recurrent PPO splits the environments into mini-batches: there cannot be more than environments."""
+        """Mini-batches cannot outnumber environments (the recurrent PPO splits them); a known selection rule."""
+        if self.select_checkpoint not in ("training", "bounds"):
+            return ["select_checkpoint"], f"'{self.select_checkpoint}' is not one of training, bounds"
+        if self.select_checkpoint == "bounds" and not self.validation_waves:
+            return ["select_checkpoint", "validation_waves"], "selecting on the bounds needs validation_waves"
         if self.num_mini_batches > self.num_envs:
             return (
                 ["num_mini_batches", "num_envs"],

@@ -14,6 +14,7 @@ from wavelander.runtime.run_context import RunContext
 from wavelander.training import writer
 from wavelander.training.checkpoint import BEST, CHECKPOINT_DIR, load_checkpoint, resolve_checkpoint
 from wavelander.training.export import export_checkpoint
+from wavelander.training.selection import SELECTION_FILE, select_on_bounds
 from wavelander.training.trainer import Trainer, bounds_at, progress_bar
 
 
@@ -37,11 +38,25 @@ def run(config: RootConfig, ctx: RunContext) -> None:
             trainer.runner.learn(remaining)
     best = ctx.run_dir / CHECKPOINT_DIR / BEST
     final = best if best.is_file() else resolve_checkpoint(str(ctx.run_dir), config, prefer_best=False)
+    selection: dict[str, float] = {}
+    if config.ppo.select_checkpoint == "bounds":
+        final, rows = select_on_bounds(ctx.run_dir, config, ctx.device)
+        selection = next(row for row in rows if row["chosen"])
+        ctx.log_artifact(ctx.run_dir / SELECTION_FILE)
     exported = export_checkpoint(config, final, ctx.run_dir / "exported", ctx.mlflow_run_id)
     ctx.log_artifact(exported, "exported")
     wall = time.monotonic() - trainer.started
     exported_iteration = int(load_checkpoint(final)["iter"])
     bounds = bounds_at(trainer, exported_iteration)
+    if selection:
+        bounds = {
+            name: {
+                "policy": selection[f"success_{name}"],
+                "wait_calm": trainer.baselines[f"wait_calm_{name}"],
+                "constant": trainer.baselines[f"constant_{name}"],
+            }
+            for name in trainer.bounds
+        }
     summary = {
         "best_success": trainer.best_success,
         "best_iteration": trainer.best_iteration,
@@ -51,6 +66,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
         "exported_from": str(final),
         "exported_iteration": exported_iteration,
         "bounds": bounds,
+        "selected_on_bounds": selection,
     }
     atomic.write_json(ctx.run_dir / "training_summary.json", summary)
     ctx.log_metrics({"Summary/best_success": trainer.best_success, "Summary/wall_time_s": wall})
@@ -58,6 +74,12 @@ def run(config: RootConfig, ctx: RunContext) -> None:
         f"best validation success {trainer.best_success:.3f} at iteration {trainer.best_iteration} "
         f"(constant descent {baseline:.3f}); exported to {exported}"
     )
+    if selection:
+        ctx.console.print(
+            f"exported {final.name} (iteration {exported_iteration}), the best mean success on "
+            f"{', '.join(config.ppo.validation_waves)} over {config.ppo.select_episodes} episodes each: "
+            f"{selection['mean']:.3f} ({SELECTION_FILE})"
+        )
     for name, row in bounds.items():
         ctx.console.print(
             f"  {name}: policy {row['policy']:.3f}, wait_calm {row['wait_calm']:.3f}, constant {row['constant']:.3f}"
