@@ -1,4 +1,4 @@
-seed: 2
+seed: 1
 device: auto
 control_dt: 0.02
 output_dir: outputs
@@ -90,8 +90,17 @@ vehicle:
   - 16.0
   tilt_limit_deg: 30.0
   min_vertical_accel: 2.0
+  hover_thrust_estimation: true
+  hover_thrust_err_init: 0.5
+  hover_thrust_noise: 0.0072
+  hover_accel_noise: 1.0
+  hover_accel_gate: 3.0
+  hover_thrust_range:
+  - 0.3
+  - 3.0
+  min_thrust_to_weight: 1.1
 reward:
-  name: paper
+  name: recommended
   sigma_h: 1.1
   theta_safe: 0.08
   sigma_theta: 0.012
@@ -109,7 +118,7 @@ ppo:
   name: cpu
   num_envs: 1024
   num_steps_per_env: 32
-  max_iterations: 150
+  max_iterations: 300
   actor_hidden_dims:
   - 128
   - 64
@@ -140,7 +149,10 @@ ppo:
   - 30deg
   - 40deg
   - 60deg
+  select_checkpoint: bounds
+  select_episodes: 1024
   torch_threads: 1
+  mixed_precision: false
   torch_compile_mode: null
 env:
   episode_length_s: 30.0
@@ -245,6 +257,7 @@ deploy:
   connect: udpin:127.0.0.1:14540
   baud: 921600
   policy: null
+  backend: torchscript
   autopilot: auto
   arm: false
   failsafe: climb
@@ -311,3 +324,20 @@ deploy:
     - -0.1
     duration_s: 60.0
     wave_seed: 0
+    with_node: false
+    origin:
+    - 47.397742
+    - 8.545594
+    - 488.0
+  render:
+    episodes: 1
+    perception: state
+    fps: 25
+    width: 320
+    height: 240
+  perception_seeds: 10
+export:
+  source: null
+waves:
+  seeds: 20
+  duration_s: 30.0
