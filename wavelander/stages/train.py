@@ -15,7 +15,7 @@ from wavelander.training import writer
 from wavelander.training.checkpoint import BEST, CHECKPOINT_DIR, load_checkpoint, resolve_checkpoint
 from wavelander.training.export import export_checkpoint
 from wavelander.training.selection import SELECTION_FILE, select_on_bounds
-from wavelander.training.trainer import Trainer, bounds_at, progress_bar
+from wavelander.training.trainer import Trainer, bounds_at, bounds_of, progress_bar
 
 
 def run(config: RootConfig, ctx: RunContext) -> None:
@@ -47,16 +47,10 @@ def run(config: RootConfig, ctx: RunContext) -> None:
     ctx.log_artifact(exported, "exported")
     wall = time.monotonic() - trainer.started
     exported_iteration = int(load_checkpoint(final)["iter"])
-    bounds = bounds_at(trainer, exported_iteration)
     if selection:
-        bounds = {
-            name: {
-                "policy": selection[f"success_{name}"],
-                "wait_calm": trainer.baselines[f"wait_calm_{name}"],
-                "constant": trainer.baselines[f"constant_{name}"],
-            }
-            for name in trainer.bounds
-        }
+        bounds = bounds_of(trainer, {**trainer.baselines, **selection})
+    else:
+        bounds = bounds_at(trainer, exported_iteration)
     summary = {
         "best_success": trainer.best_success,
         "best_iteration": trainer.best_iteration,

@@ -54,8 +54,14 @@ def load_checkpoint(path: str | Path, map_location: str = "cpu") -> dict[str, An
 def periodic_checkpoints(run_dir: Path) -> list[Path]:
     """model_<iteration>.pt files of a run, oldest first."""
     folder = run_dir / CHECKPOINT_DIR
-    found = [(int(m.group(1)), p) for p in folder.glob("model_*.pt") if (m := _PERIODIC.search(p.name))]
+    found = [(iteration, p) for p in folder.glob("model_*.pt") if (iteration := periodic_iteration(p)) is not None]
     return [p for _, p in sorted(found)]
+
+
+def periodic_iteration(path: Path) -> int | None:
+    """The iteration in a model_<iteration>.pt name; None for any other file."""
+    match = _PERIODIC.search(path.name)
+    return None if match is None else int(match.group(1))
 
 
 def _run_dir_of(source: str, config: RootConfig) -> Path:

@@ -11,15 +11,20 @@ from __future__ import annotations
 
 import csv
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 from wavelander import atomic
-from wavelander.config.compose import compose
 from wavelander.config.root import RootConfig
 from wavelander.errors import CheckpointError
-from wavelander.training.checkpoint import BEST, CHECKPOINT_DIR, load_checkpoint, periodic_checkpoints
+from wavelander.training.checkpoint import (
+    BEST,
+    CHECKPOINT_DIR,
+    load_checkpoint,
+    periodic_checkpoints,
+    periodic_iteration,
+)
 from wavelander.training.export import InferencePolicy, actor_from_checkpoint
-from wavelander.training.validation import on_bound, run_validation
+from wavelander.training.validation import run_validation, validation_bounds
 
 SELECTION_FILE = "selection.csv"
 """Every candidate's success per bound and mean, in the run folder."""
@@ -28,14 +33,14 @@ SELECTION_FILE = "selection.csv"
 def candidates(run_dir: Path, config: RootConfig) -> list[Path]:
     """Checkpoints saved at or after the end of the tilt ramp, then best.pt (when there is one)."""
     ramp_end = config.curriculum.ramp_fraction * config.ppo.max_iterations
-    found = [p for p in periodic_checkpoints(run_dir) if int(p.stem.split("_")[1]) >= ramp_end]
+    found = [p for p in periodic_checkpoints(run_dir) if cast(int, periodic_iteration(p)) >= ramp_end]
     best = run_dir / CHECKPOINT_DIR / BEST
     return found + [best] * best.is_file()
 
 
 def select_on_bounds(run_dir: Path, config: RootConfig, device: str = "cpu") -> tuple[Path, list[dict[str, Any]]]:
     """The candidate with the highest mean success over the bounds (the earliest on a tie), and every row."""
-    bounds = {name: on_bound(config, compose([f"wave={name}"]).wave) for name in config.ppo.validation_waves}
+    bounds = validation_bounds(config)
     rows: list[dict[str, Any]] = []
     paths = candidates(run_dir, config)
     if not paths:

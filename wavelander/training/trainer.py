@@ -13,12 +13,12 @@ import contextlib
 import csv
 import shutil
 import time
+from collections.abc import Mapping
 from typing import Any
 
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
 from wavelander import atomic
-from wavelander.config.compose import compose
 from wavelander.config.root import RootConfig
 from wavelander.runtime.run_context import RunContext
 from wavelander.training.checkpoint import BEST, CHECKPOINT_DIR, resolve_checkpoint
@@ -26,7 +26,7 @@ from wavelander.training.curriculum import TiltCurriculum
 from wavelander.training.env import LandingEnv
 from wavelander.training.export import InferencePolicy, actor_kwargs, architecture
 from wavelander.training.runner import WavelanderRunner
-from wavelander.training.validation import constant_descent, on_bound, run_validation, wait_calm
+from wavelander.training.validation import constant_descent, run_validation, validation_bounds, wait_calm
 
 
 def runner_config(config: RootConfig) -> dict[str, Any]:
@@ -76,7 +76,7 @@ class Trainer:
         self.best_iteration = -1
         self.last_validation: dict[str, float] | None = None
         self.history: list[dict[str, float]] = []
-        self.bounds = {name: on_bound(config, compose([f"wave={name}"]).wave) for name in config.ppo.validation_waves}
+        self.bounds = validation_bounds(config)
         self.baselines: dict[str, float] = {}
         self.started = time.monotonic()
         self.env = LandingEnv(
@@ -188,8 +188,11 @@ class _Sink:
 def bounds_at(trainer: Trainer, iteration: int) -> dict[str, dict[str, float]]:
     """Validation success on each bound of the round at `iteration` (the exported one), beside the baselines."""
     row = next((r for r in trainer.history if r["iteration"] == iteration), None)
-    if row is None:
-        return {}
+    return {} if row is None else bounds_of(trainer, row)
+
+
+def bounds_of(trainer: Trainer, row: Mapping[str, float]) -> dict[str, dict[str, float]]:
+    """Per bound: the policy's success_<bound> in row beside the baselines' wait_calm_<bound> and constant_<bound>."""
     return {
         name: {
             "policy": row[f"success_{name}"],

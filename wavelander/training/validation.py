@@ -14,6 +14,7 @@ from dataclasses import replace
 
 import torch
 
+from wavelander.config.compose import compose
 from wavelander.config.root import RootConfig
 from wavelander.config.wave import WaveConfig
 from wavelander.evaluation.strategies.wait_calm import wait_calm_command
@@ -58,6 +59,11 @@ def on_bound(config: RootConfig, wave: WaveConfig) -> RootConfig:
         init_speed_max=0.0,
     )
     return replace(config, wave=wave, env=env)
+
+
+def validation_bounds(config: RootConfig) -> dict[str, RootConfig]:
+    """The run's config on each of ppo.validation_waves (on_bound), by wave preset name."""
+    return {name: on_bound(config, compose([f"wave={name}"]).wave) for name in config.ppo.validation_waves}
 
 
 @torch.inference_mode()
