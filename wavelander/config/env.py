@@ -27,6 +27,10 @@ class EnvConfig:
     """Initial vertical speed of the UAV drawn uniformly in [-init_speed_max, init_speed_max] m/s."""
     action_clip: float = bounded(0.45, gt=0.0)
     """Vertical velocity command limit: v_ref = clip(a, -action_clip, action_clip) m/s (paper, Eq. action clip)."""
+    command_rate_max: float | None = bounded(None, gt=0.0)
+    """Slew-rate limit on v_ref, in m/s per control step: each command moves from the previous one (hover, 0 m/s, at
+    an episode's start) by at most this much toward clip(a). The exported policy applies the same limit wherever it
+    flies (policy.json), so that the command the controller receives is the one trained on. None: no limit (paper)."""
     delay_steps_max: int = bounded(3, ge=0)
     """Action delay drawn per episode in [0, delay_steps_max] control steps; the buffer starts at hover (0 m/s)."""
     mass_range: float = bounded(0.3, ge=0.0, lt=1.0)

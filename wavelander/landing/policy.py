@@ -2,7 +2,8 @@
 
 Contract (the training stage's export): <run>/exported/policy.pt, forward(obs [B, 4] float32, hidden [L, B, H])
 -> (raw action mean [B, 1], hidden), normaliser baked in; policy.json beside it with observation, action_clip,
-control_dt, rnn_num_layers, rnn_hidden_dim and obs_size.
+control_dt, rnn_num_layers, rnn_hidden_dim and obs_size, and command_rate_max where the policy was trained with a
+slew-rate limit on its command (landing/command.py), which act() then applies as the training env did.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import numpy as np
 import torch
 
 from wavelander.errors import CheckpointError
+from wavelander.landing.command import limit_command
 from wavelander.landing.observation import OBSERVATION_NAMES, OBSERVATION_SIZE
 from wavelander.policies import SHIPPED, shipped_policy
 
@@ -103,27 +105,34 @@ class ExportedPolicy:
         self.action_clip = float(meta["action_clip"])
         self.control_dt = float(meta["control_dt"])
         self.hidden_shape = (int(meta["rnn_num_layers"]), int(meta["rnn_hidden_dim"]))
+        rate = meta.get("command_rate_max")
+        self.command_rate_max = None if rate is None else float(rate)
         self.hidden = torch.zeros(self.hidden_shape[0], 0, self.hidden_shape[1])
+        self.previous = np.zeros(0)
 
     def fresh(self) -> ExportedPolicy:
         """Another handle on the same module with its own hidden states (one per concurrently run batch)."""
         return ExportedPolicy(self.module, self.meta, self.path)
 
     def reset(self, n: int) -> None:
-        """Zero hidden states for n episode rows (episode start)."""
+        """Zero hidden states and hover commands for n episode rows (episode start)."""
         self.hidden = torch.zeros(self.hidden_shape[0], n, self.hidden_shape[1])
+        self.previous = np.zeros(n)
 
     def reset_rows(self, rows: np.ndarray) -> None:
-        """Zero the hidden state of some rows (those episodes start now)."""
+        """Zero the hidden state and the previous command of some rows (those episodes start now)."""
         self.hidden[:, torch.as_tensor(rows, dtype=torch.long)] = 0.0
+        self.previous[np.asarray(rows, dtype=np.int64)] = 0.0
 
     def keep(self, mask: np.ndarray) -> None:
         """Drop the rows where mask is False (batch compaction)."""
         self.hidden = self.hidden[:, torch.as_tensor(mask)]
+        self.previous = self.previous[np.asarray(mask)]
 
     @torch.no_grad()
     def act(self, obs: np.ndarray, rows: np.ndarray | None = None) -> np.ndarray:
-        """Clipped vertical velocity commands [m] for observations [m, 4] of `rows` (all rows when None)."""
+        """Vertical velocity commands [m] for observations [m, 4] of `rows` (all rows when None): clipped, then
+        slew-rate limited from each row's previous command when the policy was trained so."""
         rows = np.arange(self.hidden.shape[1]) if rows is None else np.asarray(rows)
         index = torch.as_tensor(rows, dtype=torch.long)
         hidden = self.hidden[:, index]
@@ -144,7 +153,11 @@ class ExportedPolicy:
             out = torch.cat(actions).double().numpy()
         else:
             out = np.zeros(0)
-        return np.clip(out, -self.action_clip, self.action_clip)
+        command = limit_command(
+            np.clip(out, -self.action_clip, self.action_clip), self.previous[rows], self.command_rate_max
+        )
+        self.previous[rows] = command
+        return command
 
 
 def load_policy(path: str | None, output_dir: str, backend: str = "torchscript") -> ExportedPolicy:
@@ -172,6 +185,11 @@ def load_policy(path: str | None, output_dir: str, backend: str = "torchscript")
             raise CheckpointError(
                 f"{meta_file}: {key}={meta[key]!r} is not a number", fix="re-export the policy"
             ) from None
+    rate = meta.get("command_rate_max")
+    if rate is not None and (isinstance(rate, bool) or not isinstance(rate, (int, float)) or not rate > 0):
+        raise CheckpointError(
+            f"{meta_file}: command_rate_max={rate!r} is not a positive number or null", fix="re-export the policy"
+        )
     if int(meta["obs_size"]) != OBSERVATION_SIZE or list(meta.get("observation", OBSERVATION_NAMES)) != list(
         OBSERVATION_NAMES
     ):

@@ -7,8 +7,9 @@ Model, per environment:
   loop is first order, m_s dv/dt = c (v_ref - v), so tau = m_s / c with the mass scale m_s in
   [1 - env.mass_range, 1 + env.mass_range] and the damping gain c in [env.damping_min, env.damping_max]. Over a
   control step v_ref is constant and the loop is integrated exactly (no substeps, no step-size error).
-- v_ref = clip(a, -action_clip, action_clip) of the policy's raw action a, applied after a delay of 0 to
-  env.delay_steps_max control steps drawn per episode; the delay buffer starts at hover (0 m/s).
+- v_ref = clip(a, -action_clip, action_clip) of the policy's raw action a, moved from the previous command by at
+  most env.command_rate_max when that is set (limit_command, shared with the exported policy), applied after a
+  delay of 0 to env.delay_steps_max control steps drawn per episode; the delay buffer starts at hover (0 m/s).
 - h = z - heave is the gear-to-pad vertical distance (the pad reference is its centre, which the 1-D model sits
   above), hdot = v - heave rate (the rate over the last wave step, the slope of the piecewise-linear pad motion).
 - Reward: the paper's four terms (training/reward.py), times control_dt when env.reward_times_dt (Isaac Lab's
@@ -40,6 +41,7 @@ from tensordict import TensorDict
 
 from wavelander.config.root import RootConfig
 from wavelander.landing.attitude import quat_from_roll_pitch, tilt_from_quat
+from wavelander.landing.command import limit_command
 from wavelander.landing.observation import OBSERVATION_SIZE, build_observation
 from wavelander.motion import multisine
 from wavelander.training.reward import TERMS, reward_terms
@@ -96,7 +98,11 @@ class LandingEnv(VecEnv):
     def step(self, actions: torch.Tensor) -> tuple[TensorDict, torch.Tensor, torch.Tensor, dict]:
         """Advance every env one control step; finished envs are reset and return their first observation."""
         cfg = self.env_cfg
-        command = actions.reshape(self.num_envs).clamp(-cfg.action_clip, cfg.action_clip)
+        command = limit_command(
+            actions.reshape(self.num_envs).clamp(-cfg.action_clip, cfg.action_clip),
+            self.previous_command,
+            cfg.command_rate_max,
+        )
         self.commands = torch.cat([command[:, None], self.commands[:, :-1]], dim=1)
         v_ref = self.commands.gather(1, self.delay[:, None]).squeeze(1)
 
@@ -109,6 +115,7 @@ class LandingEnv(VecEnv):
         h, hdot, tilt, clean = self._clean_observation()
         contact = h <= 0.0
         time_out = (self.episode_length_buf >= self.max_episode_length) & ~contact
+        command_change = (command - self.previous_command).abs()
         terms = reward_terms(self.config.reward, h, hdot, tilt, contact, command, self.previous_command)
         reward = cast(torch.Tensor, sum(terms.values())) * (self.dt if cfg.reward_times_dt else 1.0)
         for term, value in terms.items():
@@ -120,7 +127,7 @@ class LandingEnv(VecEnv):
         extras = {
             "time_outs": time_out,
             "log": self._episode_log(done, contact, tilt, hdot),
-            "outcome": {"contact": contact, "tilt": tilt, "hdot": hdot},
+            "outcome": {"contact": contact, "tilt": tilt, "hdot": hdot, "command_change": command_change},
         }
         ids = done.nonzero().squeeze(-1)
         if len(ids) > 0:

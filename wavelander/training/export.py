@@ -129,6 +129,7 @@ def policy_metadata(
         "units": list(OBSERVATION_UNITS),
         "action_clip": payload["infos"].get("action_clip", config.env.action_clip),
         "control_dt": payload["infos"].get("control_dt", config.control_dt),
+        "command_rate_max": payload["infos"].get("command_rate_max", config.env.command_rate_max),
         "rnn_type": arch["rnn_type"],
         "rnn_hidden_dim": arch["rnn_hidden_dim"],
         "rnn_num_layers": arch["rnn_num_layers"],

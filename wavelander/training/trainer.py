@@ -98,6 +98,7 @@ class Trainer:
             "validation_success": None if self.last_validation is None else self.last_validation["success"],
             "architecture": architecture(self.config),
             "action_clip": self.config.env.action_clip,
+            "command_rate_max": self.config.env.command_rate_max,
             "control_dt": self.config.control_dt,
         }
 

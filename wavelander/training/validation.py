@@ -68,8 +68,8 @@ def validation_bounds(config: RootConfig) -> dict[str, RootConfig]:
 
 @torch.inference_mode()
 def run_validation(policy: Policy, config: RootConfig, episodes: int, device: str = "cpu") -> dict[str, float]:
-    """Success rate (touchdown with tilt <= eval.success_threshold) and touchdown statistics of the validation
-    episodes."""
+    """Success rate (touchdown with tilt <= eval.success_threshold), touchdown statistics and the mean |change of
+    v_ref| per control step (smoothness, as the evaluation reports it) of the validation episodes."""
     env = LandingEnv(config, episodes, device, seed=config.seed + VALIDATION_SEED_OFFSET, tilt_scale=1.0)
     hidden = policy.initial_hidden(episodes, device) if isinstance(policy, InferencePolicy) else None
     active = torch.ones(episodes, dtype=torch.bool, device=device)
@@ -77,6 +77,7 @@ def run_validation(policy: Policy, config: RootConfig, episodes: int, device: st
     tilt = torch.zeros(episodes, device=device)
     speed = torch.zeros(episodes, device=device)
     steps = torch.zeros(episodes, device=device)
+    change = torch.zeros(episodes, device=device)
     for _ in range(env.max_episode_length):
         action, hidden = policy(env.get_observations()["policy"], hidden)
         _, _, done, extras = env.step(action)
@@ -86,6 +87,7 @@ def run_validation(policy: Policy, config: RootConfig, episodes: int, device: st
         landed |= touch
         tilt = torch.where(touch, outcome["tilt"], tilt)
         speed = torch.where(touch, outcome["hdot"].abs(), speed)
+        change += torch.where(active & (steps > 0), outcome["command_change"], 0.0)
         steps += active.float()
         active &= ~ending
         if not bool(active.any()):
@@ -98,4 +100,5 @@ def run_validation(policy: Policy, config: RootConfig, episodes: int, device: st
         "touchdown_tilt": float(tilt[landed].sum()) / count,
         "touchdown_speed": float(speed[landed].sum()) / count,
         "episode_time": float(steps.mean()) * config.control_dt,
+        "command_change": float((change / (steps - 1.0).clamp(min=1.0)).mean()),
     }
