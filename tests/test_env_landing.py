@@ -95,6 +95,23 @@ def test_delay_applies_the_command_after_the_drawn_number_of_steps() -> None:
     assert torch.equal(first_move, env.delay)
 
 
+def test_command_rate_limit_bounds_each_step_of_v_ref_from_hover() -> None:
+    env = make(256, delay_steps_max=0, command_rate_max=0.05)
+    actions = torch.randn(60, 256, 1, generator=torch.Generator().manual_seed(3))
+    previous = torch.zeros(256)
+    changes = []
+    for action in actions:
+        _, _, done, extras = env.step(action)
+        command = env.commands[:, 0].clone()
+        changes.append(extras["outcome"]["command_change"])
+        assert ((command - previous).abs() <= 0.05 + 1e-6)[~done.bool()].all()
+        previous = torch.where(done.bool(), 0.0, command)
+    assert max(float(c.max()) for c in changes) == pytest.approx(0.05, abs=1e-6), "random actions hit the limit"
+    free = make(256, delay_steps_max=0)
+    free.step(torch.full((256, 1), -1.0))
+    assert torch.allclose(free.commands[:, 0], torch.tensor(-0.45)), "no limit: the first command is the clip"
+
+
 def test_randomisation_stays_in_its_ranges_and_covers_them() -> None:
     env = make(4096)
     assert set(env.delay.unique().tolist()) == {0, 1, 2, 3}

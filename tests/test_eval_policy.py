@@ -40,6 +40,7 @@ def test_newest_exported_policy_is_the_default(tmp_path: Path) -> None:
         ("binary_json", "not valid JSON"),
         ("obs_size", "expects a 5-entry observation"),
         ("signature", "does not accept"),
+        ("rate", "command_rate_max='fast' is not a positive number or null"),
     ],
 )
 def test_bad_policy_files_are_one_line_checkpoint_errors(tmp_path: Path, damage: str, message: str) -> None:
@@ -54,6 +55,9 @@ def test_bad_policy_files_are_one_line_checkpoint_errors(tmp_path: Path, damage:
         path.with_name("policy.json").write_text("{oops")
     elif damage == "binary_json":
         path.with_name("policy.json").write_bytes(b"\xff\xfe{")
+    elif damage == "rate":
+        meta = json.loads(path.with_name("policy.json").read_text())
+        path.with_name("policy.json").write_text(json.dumps({**meta, "command_rate_max": "fast"}))
     elif damage == "signature":
         meta = json.loads(path.with_name("policy.json").read_text())
         meta.update(obs_size=4, observation=["h", "hdot", "tilt", "tilt_rate"])
@@ -105,3 +109,21 @@ def test_hidden_state_is_per_row_and_resets(tmp_path: Path) -> None:
     assert (policy.hidden[:, 0] == 0).all() and (policy.hidden[:, 3] == before).all()
     policy.keep(np.array([True, False, True, True]))
     assert policy.hidden.shape[1] == 3
+
+
+def test_a_rate_limited_policy_moves_each_rows_command_by_at_most_the_limit(tmp_path: Path) -> None:
+    path = write_policy(tmp_path, bias=5.0)
+    meta = json.loads(path.with_name("policy.json").read_text())
+    path.with_name("policy.json").write_text(json.dumps({**meta, "command_rate_max": 0.1}))
+    policy = load_policy(str(path), str(tmp_path))
+    obs = np.ones((3, 4))
+    policy.reset(3)
+    ramp = [policy.act(obs) for _ in range(6)]
+    assert np.allclose([r[0] for r in ramp], [0.1, 0.2, 0.3, 0.4, 0.45, 0.45]), "from hover toward the clip"
+    policy.reset_rows(np.array([1]))
+    assert np.allclose(policy.act(obs), [0.45, 0.1, 0.45]), "a restarted row starts again from hover"
+    policy.keep(np.array([False, True, True]))
+    assert np.allclose(policy.act(obs[:2]), [0.2, 0.45]), "compaction keeps each row's own previous command"
+    unlimited = load_policy(str(write_policy(tmp_path / "plain", bias=5.0)), str(tmp_path))
+    unlimited.reset(1)
+    assert unlimited.act(obs[:1])[0] == 0.45, "without command_rate_max the command is the clipped action"

@@ -149,6 +149,7 @@ def test_selecting_on_the_bounds_exports_the_candidate_with_the_best_mean_bound_
     assert [row["checkpoint"] for row in rows] == ["model_1.pt", "model_2.pt", "model_3.pt", "best.pt"]
     for row in rows:
         assert float(row["mean"]) == pytest.approx((float(row["success_30deg"]) + float(row["success_60deg"])) / 2)
+        assert 0.0 <= float(row["command_change"]) <= 0.9, "|change of v_ref| per step stays within the clip range"
     chosen = [row for row in rows if row["chosen"] == "1"]
     assert len(chosen) == 1 and float(chosen[0]["mean"]) == max(float(row["mean"]) for row in rows)
     summary = json.loads((run / "training_summary.json").read_text())

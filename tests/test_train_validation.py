@@ -11,7 +11,13 @@ import pytest
 from wavelander.config import compose
 from wavelander.errors import ConfigError
 from wavelander.runtime.registry import run_stage, stage_overrides
-from wavelander.training.validation import constant_descent, on_bound, run_validation, wait_calm
+from wavelander.training.validation import (
+    constant_descent,
+    on_bound,
+    run_validation,
+    wait_calm,
+    without_command_limit,
+)
 
 SMALL = [
     "ppo.num_envs=32",
@@ -28,14 +34,20 @@ SMALL = [
 
 
 def test_each_round_reports_every_bound_beside_wait_calm_and_constant(isolated: list[str]) -> None:
-    overrides = stage_overrides("train", [*isolated, *SMALL])
-    run_dir = run_stage("train", compose(overrides), overrides)
+    overrides = stage_overrides("train", [*isolated, *SMALL, "env.command_rate_max=0.02"])
+    config = compose(overrides)
+    run_dir = run_stage("train", config, overrides)
     rows = list(csv.DictReader((run_dir / "validation.csv").open()))
     assert [int(r["iteration"]) for r in rows] == [0, 1]
     for bound in ("30deg", "60deg"):
         for column in (f"success_{bound}", f"wait_calm_{bound}", f"constant_{bound}"):
             assert 0.0 <= float(rows[-1][column]) <= 1.0, column
     assert rows[0]["wait_calm_30deg"] == rows[1]["wait_calm_30deg"], "the baselines fly fixed seeds once"
+    unlimited = on_bound(without_command_limit(config), compose(["wave=30deg"]).wave)
+    calm = run_validation(wait_calm(unlimited), unlimited, 16)["success"]
+    assert float(rows[0]["wait_calm_30deg"]) == calm, "the baselines fly without the policy's command limit"
+    assert float(rows[-1]["command_change"]) <= 0.02 + 1e-6
+    assert json.loads((run_dir / "exported" / "policy.json").read_text())["command_rate_max"] == 0.02
     summary = json.loads((run_dir / "training_summary.json").read_text())
     assert set(summary["bounds"]) == {"30deg", "60deg"}
     assert set(summary["bounds"]["30deg"]) == {"policy", "wait_calm", "constant"}

@@ -27,7 +27,8 @@ from wavelander.training.export import InferencePolicy, actor_from_checkpoint
 from wavelander.training.validation import run_validation, validation_bounds
 
 SELECTION_FILE = "selection.csv"
-"""Every candidate's success per bound and mean, in the run folder."""
+"""Every candidate's success per bound and mean, and its mean |change of v_ref| per step over the bounds (shown for
+smoothness, not chosen on), in the run folder."""
 
 
 def candidates(run_dir: Path, config: RootConfig) -> list[Path]:
@@ -52,9 +53,13 @@ def select_on_bounds(run_dir: Path, config: RootConfig, device: str = "cpu") -> 
         payload = load_checkpoint(path)
         policy = InferencePolicy(actor_from_checkpoint(payload)).to(device)
         row: dict[str, Any] = {"checkpoint": path.name, "iteration": int(payload["iter"])}
+        changes = []
         for name, bound in bounds.items():
-            row[f"success_{name}"] = run_validation(policy, bound, config.ppo.select_episodes, device)["success"]
+            result = run_validation(policy, bound, config.ppo.select_episodes, device)
+            row[f"success_{name}"] = result["success"]
+            changes.append(result["command_change"])
         row["mean"] = sum(row[f"success_{name}"] for name in bounds) / len(bounds)
+        row["command_change"] = sum(changes) / len(changes)
         rows.append(row)
     chosen = max(range(len(rows)), key=lambda k: rows[k]["mean"])
     for k, row in enumerate(rows):

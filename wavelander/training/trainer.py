@@ -26,7 +26,13 @@ from wavelander.training.curriculum import TiltCurriculum
 from wavelander.training.env import LandingEnv
 from wavelander.training.export import InferencePolicy, actor_kwargs, architecture
 from wavelander.training.runner import WavelanderRunner
-from wavelander.training.validation import constant_descent, run_validation, validation_bounds, wait_calm
+from wavelander.training.validation import (
+    constant_descent,
+    run_validation,
+    validation_bounds,
+    wait_calm,
+    without_command_limit,
+)
 
 
 def runner_config(config: RootConfig) -> dict[str, Any]:
@@ -158,12 +164,14 @@ class Trainer:
         """The deployable baselines on the validation episodes, flown once: what timing must beat.
 
         Constant descent (eval.constant) under the training distribution and on every bound, wait-for-calm
-        (eval.wait_calm) on every bound; returns constant descent's success under the training distribution.
+        (eval.wait_calm) on every bound, without the policy's command limit; returns constant descent's success
+        under the training distribution.
         """
         episodes, device = self.config.ppo.validation_episodes, self.ctx.device
         constant = constant_descent(self.config.eval.constant.descent_speed)
-        success = run_validation(constant, self.config, episodes, device)["success"]
-        for name, bound in self.bounds.items():
+        success = run_validation(constant, without_command_limit(self.config), episodes, device)["success"]
+        for name, limited in self.bounds.items():
+            bound = without_command_limit(limited)
             self.baselines[f"constant_{name}"] = run_validation(constant, bound, episodes, device)["success"]
             self.baselines[f"wait_calm_{name}"] = run_validation(wait_calm(bound), bound, episodes, device)["success"]
         metrics = {"Validation/constant_descent_success": success}

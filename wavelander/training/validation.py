@@ -61,6 +61,12 @@ def on_bound(config: RootConfig, wave: WaveConfig) -> RootConfig:
     return replace(config, wave=wave, env=env)
 
 
+def without_command_limit(config: RootConfig) -> RootConfig:
+    """The config without env.command_rate_max: the baselines fly their own commands, as the evaluation flies them;
+    the slew-rate limit belongs to the policy."""
+    return replace(config, env=replace(config.env, command_rate_max=None))
+
+
 def validation_bounds(config: RootConfig) -> dict[str, RootConfig]:
     """The run's config on each of ppo.validation_waves (on_bound), by wave preset name."""
     return {name: on_bound(config, compose([f"wave={name}"]).wave) for name in config.ppo.validation_waves}
