@@ -36,6 +36,10 @@ class RootConfig:
     resume: str | None = None
     """train: the run folder or MLflow run id to resume training from; eval: the interrupted eval run folder to
     finish (same plan), keeping its episodes and writing into it."""
+    init_from: str | None = None
+    """train: a checkpoint file (or a run folder or MLflow run id: its best.pt) whose actor and critic weights, the
+    observation normaliser included, start this run; the optimiser, the iteration count and the curriculum start
+    afresh (fine-tuning, e.g. under a new env.command_rate_max). Not together with resume."""
     wave: WaveConfig = field(default_factory=WaveConfig)
     """Platform motion."""
     vehicle: VehicleConfig = field(default_factory=VehicleConfig)
@@ -62,7 +66,9 @@ class RootConfig:
     """What `wavelander waves` samples."""
 
     def check(self) -> tuple[list[str], str] | None:
-        """The device must name a torch device."""
+        """The device must name a torch device; a run either resumes or starts from other weights, not both."""
         if not re.fullmatch(r"auto|cpu|cuda(:\d+)?", self.device):
             return ["device"], f"'{self.device}' is not one of auto, cpu, cuda, cuda:N"
+        if self.resume is not None and self.init_from is not None:
+            return ["resume", "init_from"], "resume continues a run and init_from starts a new one: give only one"
         return None

@@ -31,6 +31,8 @@ def run(config: RootConfig, ctx: RunContext) -> None:
     with writer.bound(ctx), progress_bar(ctx) as progress:
         trainer = Trainer(config, ctx, progress)
         start = trainer.resume(config.resume) if config.resume else 0
+        if config.init_from:
+            trainer.start_from(config.init_from)
         progress.update(trainer.task, completed=start)
         baseline = trainer.baseline()
         remaining = config.ppo.max_iterations - start

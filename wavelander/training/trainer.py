@@ -125,6 +125,14 @@ class Trainer:
         self.runner.current_learning_iteration = start
         return start
 
+    def start_from(self, source: str) -> None:
+        """Start from another run's actor and critic weights (normaliser included); the optimiser, the iteration
+        count and the curriculum stay fresh. A missing, corrupt or misfitting checkpoint is a CheckpointError."""
+        checkpoint = resolve_checkpoint(source, self.config, prefer_best=True)
+        self.runner.load(str(checkpoint), load_cfg={"actor": True, "critic": True})
+        self.runner.current_learning_iteration = 0
+        self.ctx.set_tags({"initialised_from": str(checkpoint.resolve())})
+
     def validate(self, iteration: int) -> dict[str, float]:
         """One deterministic round with the current actor; keeps best.pt when success improves."""
         policy = InferencePolicy(self.runner.alg.get_policy()).to(self.ctx.device)
