@@ -161,3 +161,33 @@ def test_selecting_on_the_bounds_exports_the_candidate_with_the_best_mean_bound_
 def test_an_unknown_selection_rule_is_refused_at_compose_time() -> None:
     with pytest.raises(ConfigError, match="select_checkpoint"):
         compose(["ppo.select_checkpoint=newest"])
+
+
+def test_init_from_starts_a_new_run_from_another_runs_weights(isolated: list[str]) -> None:
+    source = train(isolated, "ppo.max_iterations=2", "run_name=source", "ppo.init_noise_std=0.3")
+    weights = source / "checkpoints" / "model_1.pt"
+    tuned = train(isolated, "ppo.max_iterations=1", "run_name=tuned", f"init_from={weights}")
+    source_count = float(load_checkpoint(weights)["actor_state_dict"]["obs_normalizer.count"])
+    tuned_count = float(
+        load_checkpoint(tuned / "checkpoints" / "model_0.pt")["actor_state_dict"]["obs_normalizer.count"]
+    )
+    assert tuned_count == source_count + 32 * 8, "the normaliser goes on from the source's statistics (+ one rollout)"
+    std = load_checkpoint(tuned / "checkpoints" / "model_0.pt")["actor_state_dict"]["distribution.std_param"]
+    assert float(std.mean()) < 1.0, "the actor (its learned noise included) comes from the source, not init"
+    assert [p.name for p in periodic_checkpoints(tuned)] == ["model_0.pt"], "the iteration count starts afresh"
+
+
+@pytest.mark.parametrize(
+    "given, error, message",
+    [
+        ("resume", ConfigError, "give only one"),
+        ("missing", CheckpointError, "does not exist"),
+    ],
+)
+def test_init_from_bad_input_is_a_one_line_error(
+    tmp_path: Path, isolated: list[str], given: str, error: type, message: str
+) -> None:
+    overrides = [f"init_from={tmp_path}/none.pt"] + ([f"resume={tmp_path}"] if given == "resume" else [])
+    with pytest.raises(error, match=message) as raised:
+        train(isolated, "ppo.max_iterations=1", *overrides)
+    assert "\n" not in raised.value.one_line()
