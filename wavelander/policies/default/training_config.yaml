@@ -4,6 +4,7 @@ control_dt: 0.02
 output_dir: outputs
 run_name: null
 resume: null
+init_from: outputs/train/<stage 1 run>/checkpoints/model_175.pt
 wave:
   name: train
   kind: multisine
@@ -111,14 +112,14 @@ reward:
   w_a: 0.1
   w_time: 0.5
 curriculum:
-  name: linear
-  start_scale: 0.25
-  ramp_fraction: 0.2
+  name: none
+  start_scale: 1.0
+  ramp_fraction: 0.0
 ppo:
   name: cpu
   num_envs: 1024
   num_steps_per_env: 32
-  max_iterations: 300
+  max_iterations: 100
   actor_hidden_dims:
   - 128
   - 64
@@ -160,6 +161,7 @@ env:
   init_height_max: 2.0
   init_speed_max: 0.1
   action_clip: 0.45
+  command_rate_max: 0.2
   delay_steps_max: 3
   mass_range: 0.3
   damping_min: 3.0
@@ -193,7 +195,7 @@ eval:
   obs_noise: false
   batch_size: 0
   compact_fraction: 0.5
-  threads: 1
+  threads: 0
   traces: 0
   constant:
     descent_speed: 0.3
@@ -241,13 +243,12 @@ tracking:
   experiment: wavelander
   enabled: true
 ablation:
-  seeds: 50
-  train_seeds: 3
+  seeds: 20
+  train_seeds: 1
   vehicles:
   - cf2
-  - x2
   waves: null
-  launcher: joblib
+  launcher: basic
   n_jobs: 2
   max_cells: 16
   cell: null
