@@ -39,6 +39,13 @@ class EnvConfig:
     """Lowest velocity-loop gain c (1/s at nominal mass); the velocity time constant is tau = m_s / c."""
     damping_max: float = bounded(12.0, gt=0.0)
     """Highest velocity-loop gain c; with the default mass range tau spans 0.058 s to 0.43 s."""
+    gear_half_span_min: float = bounded(0.0, ge=0.0)
+    """Smallest half-span of the landing gear's square of feet, in metres, drawn per episode: contact is when the
+    gear's centre is within gear_clearance of the pad's centre, where a level vehicle's highest-standing foot meets
+    the tilted pad (landing/attitude.py). The simulator's gear: CF2 0.028 m, X2 0.10 m (vehicle.menagerie_gear)."""
+    gear_half_span_max: float = bounded(0.0, ge=0.0)
+    """Largest half-span of the landing gear, in metres; 0 with gear_half_span_min 0 is the paper's point contact
+    (h <= 0)."""
     reward_times_dt: bool = True
     """Hand PPO R_t * control_dt, as Isaac Lab's reward manager (where Table I was tuned) does; the terms' ratios,
     and so the optimal policy, are unchanged, but returns stay small enough for PPO's clipped value loss."""
@@ -53,4 +60,6 @@ class EnvConfig:
             return ["init_height_min", "init_height_max"], "init_height_min must not exceed init_height_max"
         if self.damping_min > self.damping_max:
             return ["damping_min", "damping_max"], "damping_min must not exceed damping_max"
+        if self.gear_half_span_min > self.gear_half_span_max:
+            return ["gear_half_span_min", "gear_half_span_max"], "gear_half_span_min must not exceed gear_half_span_max"
         return None

@@ -41,6 +41,19 @@ def normal_from_roll_pitch(roll: Any, pitch: Any) -> Any:
     return xp.stack([xp.sin(pitch) * xp.cos(roll), -xp.sin(roll), xp.cos(pitch) * xp.cos(roll)], -1)
 
 
+def gear_clearance(half_span: Any, roll: Any, pitch: Any) -> Any:
+    """Height of the gear's centre above the pad's centre at which a level vehicle's lowest foot meets the pad.
+
+    The feet are at the corners (+-half_span, +-half_span) of a square aligned with the pad's axes, as the
+    simulator's landing gear is; the plane's height under a foot at (x, y) is -(n_x x + n_y y) / n_z, and the
+    highest of the four is half_span (|n_x| + |n_y|) / n_z. The feet's sphere radius adds rho (1/n_z - 1), under
+    0.1 mm at the tilts that decide success, and is left out. A half-span of 0 is the paper's point gear (h <= 0).
+    """
+    xp = _backend(roll)
+    normal = normal_from_roll_pitch(roll, pitch)
+    return half_span * (xp.abs(normal[..., 0]) + xp.abs(normal[..., 1])) / normal[..., 2]
+
+
 def tilt_rate(tilt: Any, previous_tilt: Any, dt: float) -> Any:
     """Tilt rate as the policy sees it: the backward difference over one control period, unfiltered."""
     return (tilt - previous_tilt) / dt

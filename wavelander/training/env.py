@@ -15,8 +15,11 @@ Model, per environment:
 - Reward: the paper's four terms (training/reward.py), times control_dt when env.reward_times_dt (Isaac Lab's
   convention); extras["log"] carries each term's episode sum in the paper's units. The action-rate term uses
   the clipped command (what the vehicle receives), so differences of the raw action beyond the clip cost nothing.
-- Contact when h <= 0 at the end of a control step: the episode terminates there and the touchdown is scored with
-  the tilt and hdot of that step. The time limit env.episode_length_s is reported as a time-out.
+- Contact when h <= gear_clearance(g, roll, pitch) at the end of a control step, the height at which a level
+  vehicle's highest-standing foot, on a square gear of half-span g drawn per episode in [env.gear_half_span_min,
+  env.gear_half_span_max], meets the tilted pad (g = 0, the default, is the paper's h <= 0). The episode terminates
+  there and the touchdown is scored with the tilt and hdot of that step. The time limit env.episode_length_s is
+  reported as a time-out.
 
 Observations: "policy" is [h, hdot, tilt, tilt_rate] from the shared build_observation plus Gaussian noise (the
 actor's input); "critic" is the same observation without noise plus privileged state (pad roll, pitch, heave and
@@ -25,7 +28,8 @@ deployed and estimates better from the true state.
 
 Randomness: per-episode draws (wave parameters, initial state, delay, mass, damping) come from a NumPy generator,
 per-step draws (OU noise, observation noise) from a torch generator, both seeded from the env's seed, so a seeded
-env replays exactly. On a CUDA device the state, the noise and the rewards stay on the device; the per-episode
+env replays exactly. The gear half-span has a generator of its own, so that a gear range leaves every other draw
+as it was. On a CUDA device the state, the noise and the rewards stay on the device; the per-episode
 draws cross from the host once per step that resets envs, packed into one copy.
 """
 
@@ -40,7 +44,7 @@ from rsl_rl.env import VecEnv
 from tensordict import TensorDict
 
 from wavelander.config.root import RootConfig
-from wavelander.landing.attitude import quat_from_roll_pitch, tilt_from_quat
+from wavelander.landing.attitude import gear_clearance, quat_from_roll_pitch, tilt_from_quat
 from wavelander.landing.command import limit_command
 from wavelander.landing.observation import OBSERVATION_SIZE, build_observation
 from wavelander.motion import multisine
@@ -65,6 +69,7 @@ class LandingEnv(VecEnv):
         self.max_episode_length = max(1, round(config.env.episode_length_s / config.control_dt))
         self.tilt_scale = tilt_scale
         self.rng = np.random.default_rng(np.random.SeedSequence([seed, 0]))
+        self.gear_rng = np.random.default_rng(np.random.SeedSequence([seed, 2]))
         self.generator = torch.Generator(device=device)
         self.generator.manual_seed(int(np.random.SeedSequence([seed, 1]).generate_state(1)[0]))
 
@@ -75,6 +80,7 @@ class LandingEnv(VecEnv):
         self.tau = torch.ones(n, device=device)
         self.mass_scale = torch.ones(n, device=device)
         self.damping = torch.ones(n, device=device)
+        self.gear_half_span = torch.zeros(n, device=device)
         self.delay = torch.zeros(n, dtype=torch.long, device=device)
         self.commands = torch.zeros(n, config.env.delay_steps_max + 1, device=device)
         self.previous_command = torch.zeros(n, device=device)
@@ -113,7 +119,8 @@ class LandingEnv(VecEnv):
         self.episode_length_buf += 1
 
         h, hdot, tilt, clean = self._clean_observation()
-        contact = h <= 0.0
+        pose = self.wave_state.pose
+        contact = h <= gear_clearance(self.gear_half_span, pose[:, 1], pose[:, 2])
         time_out = (self.episode_length_buf >= self.max_episode_length) & ~contact
         command_change = (command - self.previous_command).abs()
         terms = reward_terms(self.config.reward, h, hdot, tilt, contact, command, self.previous_command)
@@ -205,6 +212,7 @@ class LandingEnv(VecEnv):
         mass = rng.uniform(1.0 - cfg.mass_range, 1.0 + cfg.mass_range, n)
         damping = rng.uniform(cfg.damping_min, cfg.damping_max, n)
         delay = rng.integers(0, cfg.delay_steps_max + 1, n)
+        gear = self.gear_rng.uniform(cfg.gear_half_span_min, cfg.gear_half_span_max, n)
 
         p, s = self.wave_params, self.wave_state
         fresh_values = [
@@ -223,6 +231,7 @@ class LandingEnv(VecEnv):
             (self.damping, damping),
             (self.tau, mass / damping),
             (self.delay, delay),
+            (self.gear_half_span, gear),
             (self.previous_tilt, tilt_from_quat(quat_from_roll_pitch(start.pose[:, 1], start.pose[:, 2]))),
         ]
         self._put_rows(ids, fresh_values)
