@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from wavelander.config import compose
-from wavelander.landing.attitude import quat_from_roll_pitch
+from wavelander.landing.attitude import gear_clearance, quat_from_roll_pitch
 from wavelander.sim.contact import sphere_contacts
 from wavelander.sim.rotation import quat_to_mat
 from wavelander.sim.scene import BatchScene, contact_scene
@@ -80,3 +80,24 @@ def test_contact_geometry_agrees_with_mujoco(name: str) -> None:
         touching += bool(theirs)
     assert touching > 40, "the sample must include many contacts"
     assert agree == 400
+
+
+@pytest.mark.parametrize("name", ["cf2", "x2"])
+def test_gear_clearance_is_where_the_simulated_gear_of_a_level_vehicle_meets_the_tilted_pad(name: str) -> None:
+    """The 1-D env's contact height (env.gear_half_span = the vehicle's menagerie_gear half-span) is the simulator's:
+    a level vehicle whose gear centre is 0.2 mm below gear_clearance touches the pad, 0.2 mm above it does not."""
+    cfg = compose([f"vehicle={name}"])
+    vehicle = load_vehicle(cfg.vehicle, DT)
+    half_span = cfg.vehicle.menagerie_gear[0]
+    rng = np.random.default_rng(1)
+    roll, pitch = rng.uniform(-0.1, 0.1, 500), rng.uniform(-0.1, 0.1, 500)
+    clearance = gear_clearance(half_span, roll, pitch)
+    assert clearance.max() > 0.5 * half_span * 0.1, "the sample must include clearances well above the point gear's 0"
+    pad_rotation = quat_to_mat(quat_from_roll_pitch(roll, pitch))
+    for offset, touches in ((-2e-4, True), (2e-4, False)):
+        position = np.zeros((500, 3))
+        position[:, 2] = clearance + offset - vehicle.gear_point[2]
+        touching = sphere_contacts(
+            position, np.tile(np.eye(3), (500, 1, 1)), np.zeros((500, 3)), pad_rotation, vehicle, 0.5, 0.05
+        )
+        assert (touching[:, vehicle.is_gear].any(1) == touches).all()
