@@ -23,6 +23,17 @@ def test_experiment_recommended_sets_the_swept_choices_on_top_of_the_cpu_preset(
     assert (config.reward.name, config.reward.sigma_td_theta, config.reward.w_time) == ("recommended", 0.06, 0.5)
 
 
+def test_experiment_finetune_is_stage_one_plus_the_command_limit_and_the_gear_contact() -> None:
+    """Stage 2 of the recipe keeps stage 1's choices (what init_from continues) and adds only its own."""
+    stage1 = compose(stage_overrides("train", ["experiment=recommended", "device=cpu"]))
+    stage2 = compose(stage_overrides("train", ["experiment=finetune", "device=cpu"]))
+    assert (stage2.ppo.gamma, stage2.reward, stage2.ppo.select_checkpoint) == (0.999, stage1.reward, "bounds")
+    assert stage2.env.command_rate_max == 0.2 and stage2.ppo.max_iterations == 100
+    assert (stage2.env.gear_half_span_min, stage2.env.gear_half_span_max) == (0.02, 0.12)
+    assert stage2.curriculum.name == "none"
+    assert (stage1.env.gear_half_span_max, stage1.env.command_rate_max) == (0, None)
+
+
 def test_keys_given_after_the_recipe_still_win() -> None:
     config = compose(["experiment=recommended", "ppo.gamma=0.99", "reward=paper"])
     assert config.ppo.gamma == 0.99 and config.reward.name == "paper"

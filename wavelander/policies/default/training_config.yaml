@@ -166,6 +166,8 @@ env:
   mass_range: 0.3
   damping_min: 3.0
   damping_max: 12.0
+  gear_half_span_min: 0.02
+  gear_half_span_max: 0.12
   reward_times_dt: true
   obs_noise_height: 0.02
   obs_noise_attitude: 0.01
