@@ -41,7 +41,7 @@ class EnvConfig:
     """Highest velocity-loop gain c; with the default mass range tau spans 0.058 s to 0.43 s."""
     gear_half_span_min: float = bounded(0.0, ge=0.0)
     """Smallest half-span of the landing gear's square of feet, in metres, drawn per episode: contact is when the
-    gear's centre is within gear_clearance of the pad's centre, where a level vehicle's highest-standing foot meets
+    gear's centre is within gear_clearance of the pad's centre, where a level vehicle's first foot meets
     the tilted pad (landing/attitude.py). The simulator's gear: CF2 0.028 m, X2 0.10 m (vehicle.menagerie_gear)."""
     gear_half_span_max: float = bounded(0.0, ge=0.0)
     """Largest half-span of the landing gear, in metres; 0 with gear_half_span_min 0 is the paper's point contact

@@ -42,7 +42,7 @@ def normal_from_roll_pitch(roll: Any, pitch: Any) -> Any:
 
 
 def gear_clearance(half_span: Any, roll: Any, pitch: Any) -> Any:
-    """Height of the gear's centre above the pad's centre at which a level vehicle's lowest foot meets the pad.
+    """Height of the gear's centre above the pad's centre at which a level vehicle's first foot meets the pad.
 
     The feet are at the corners (+-half_span, +-half_span) of a square aligned with the pad's axes, as the
     simulator's landing gear is; the plane's height under a foot at (x, y) is -(n_x x + n_y y) / n_z, and the

@@ -16,7 +16,7 @@ Model, per environment:
   convention); extras["log"] carries each term's episode sum in the paper's units. The action-rate term uses
   the clipped command (what the vehicle receives), so differences of the raw action beyond the clip cost nothing.
 - Contact when h <= gear_clearance(g, roll, pitch) at the end of a control step, the height at which a level
-  vehicle's highest-standing foot, on a square gear of half-span g drawn per episode in [env.gear_half_span_min,
+  vehicle's first foot, on a square gear of half-span g drawn per episode in [env.gear_half_span_min,
   env.gear_half_span_max], meets the tilted pad (g = 0, the default, is the paper's h <= 0). The episode terminates
   there and the touchdown is scored with the tilt and hdot of that step. The time limit env.episode_length_s is
   reported as a time-out.
