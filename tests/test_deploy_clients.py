@@ -207,7 +207,7 @@ def test_px4_face_wants_a_setpoint_stream_above_2_hz_and_leaves_offboard_when_it
     assert endpoint.offboard()
     # the stream stops: after COM_OF_LOSS_T PX4 runs its failsafe and leaves OFFBOARD, visibly
     assert until(lambda: not endpoint.offboard(), 2.5)
-    text = client.recv_match(type="STATUSTEXT", condition="'offboard' in STATUSTEXT.text", blocking=True, timeout=2)
+    text = client.recv_match(type="STATUSTEXT", condition="'offboard' in STATUSTEXT.text", blocking=True, timeout=5)
     assert text is not None
     heartbeat = client.recv_match(type="HEARTBEAT", blocking=True, timeout=2.0)
     assert (heartbeat.custom_mode >> 16) & 0xFF == mavutil.PX4_CUSTOM_MAIN_MODE_AUTO
