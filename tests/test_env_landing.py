@@ -54,15 +54,15 @@ def test_constant_descent_touches_down_and_the_episode_restarts() -> None:
 
 
 def test_a_wide_gear_touches_a_tilted_pad_above_its_centre_and_leaves_the_other_draws_alone() -> None:
-    """env.gear_half_span_*: contact where the gear's highest-standing foot meets the pad, so a wide gear lands
+    """env.gear_half_span_*: contact where the gear's first foot meets the pad, so a wide gear lands
     earlier than the paper's point gear on a tilted pad; the episodes, waves and noise are the same draws."""
     point, wide = make(256, seed=5), make(256, seed=5, gear_half_span_min=0.09, gear_half_span_max=0.11)
     assert torch.equal(point.z, wide.z) and torch.equal(point.wave_params.amplitude, wide.wave_params.amplitude)
     assert ((wide.gear_half_span >= 0.09) & (wide.gear_half_span <= 0.11)).all() and (point.gear_half_span == 0).all()
     first_point = torch.full((256,), -1)
     first_wide = torch.full((256,), -1)
+    action = torch.full((256, 1), -0.3)
     for step in range(400):
-        action = torch.full((256, 1), -0.3)
         point_contact = point.step(action)[3]["outcome"]["contact"]
         wide_contact = wide.step(action)[3]["outcome"]["contact"]
         first_point[point_contact & (first_point < 0)] = step

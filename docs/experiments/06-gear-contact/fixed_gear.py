@@ -26,7 +26,7 @@ from wavelander.training.validation import (
 
 episodes, spans, runs = int(sys.argv[1]), [float(s) for s in sys.argv[2].split(",")], sys.argv[3:]
 schema = OmegaConf.structured(RootConfig)
-base = compose(["experiment=smooth"])
+base = without_command_limit(compose(["experiment=smooth"]))  # the baselines fly their own commands
 flyers = [("constant", base, constant_descent(base.eval.constant.descent_speed)), ("wait_calm", base, wait_calm(base))]
 for entry in runs:
     run, checkpoint = entry.rsplit(":", 1)
@@ -37,7 +37,5 @@ for label, config, policy in flyers:
     for span in spans:
         gear = replace(config.env, gear_half_span_min=span, gear_half_span_max=span)
         flown = replace(config, env=gear)
-        if label in ("constant", "wait_calm"):
-            flown = without_command_limit(flown)
         cells = [f"{run_validation(policy, b, episodes)['success']:.3f}" for b in validation_bounds(flown).values()]
         print(f"{label} gear={span:.3f} " + " / ".join(cells), flush=True)
