@@ -66,6 +66,14 @@ def serve(tmp_path: Path, autopilot: str, **sim):
     return port, endpoint, thread, holder
 
 
+def listen(conn, seconds: float) -> None:
+    """Read whatever arrives for `seconds`, as a ground station does: a client that stops reading loses messages
+    once its socket's ~256 datagrams (about 1 s of the endpoint's streams) are full."""
+    deadline = time.monotonic() + seconds
+    while (left := deadline - time.monotonic()) > 0:
+        conn.recv_match(blocking=True, timeout=left)
+
+
 def until(condition, timeout: float, period: float = 0.05) -> bool:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -196,19 +204,19 @@ def test_px4_face_wants_a_setpoint_stream_above_2_hz_and_leaves_offboard_when_it
     px4_mode_command(client, offboard)  # no stream at all
     assert mode_result() == M.MAV_RESULT_TEMPORARILY_REJECTED
     velocity(client)
-    time.sleep(0.7)  # a 1.4 Hz stream is too slow
+    listen(client, 0.7)  # a 1.4 Hz stream is too slow
     px4_mode_command(client, offboard)
     assert mode_result() == M.MAV_RESULT_TEMPORARILY_REJECTED
     for _ in range(5):
         velocity(client)
-        time.sleep(0.1)
+        listen(client, 0.1)
     px4_mode_command(client, offboard)
     assert mode_result() == M.MAV_RESULT_ACCEPTED
     assert endpoint.offboard()
     # the stream stops: after COM_OF_LOSS_T PX4 runs its failsafe and leaves OFFBOARD, visibly
-    assert until(lambda: not endpoint.offboard(), 2.5)
-    text = client.recv_match(type="STATUSTEXT", condition="'offboard' in STATUSTEXT.text", blocking=True, timeout=5)
+    text = client.recv_match(type="STATUSTEXT", condition="'offboard' in STATUSTEXT.text", blocking=True, timeout=3)
     assert text is not None
+    assert not endpoint.offboard()
     heartbeat = client.recv_match(type="HEARTBEAT", blocking=True, timeout=2.0)
     assert (heartbeat.custom_mode >> 16) & 0xFF == mavutil.PX4_CUSTOM_MAIN_MODE_AUTO
     client.close()
