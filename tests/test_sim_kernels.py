@@ -2,6 +2,12 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
 import numpy as np
 
 from wavelander.config import compose
@@ -79,3 +85,33 @@ def test_contact_test_matches_the_numpy_form() -> None:
     touching = sphere_contacts(*args, 0.5, 0.05)
     assert touching.any() and not touching.all()
     np.testing.assert_array_equal(touching, _numpy_contacts(*args, 0.5, 0.05))
+
+
+CALL_A_KERNEL = """
+import numpy as np
+from wavelander.sim import kernels
+kernels.quat_rows_to_mat(np.array([[1.0, 0.0, 0.0, 0.0]]), np.empty((1, 3, 3)))
+print(kernels.__file__)
+"""
+
+
+def _call_a_kernel(xdg_cache_home: Path, numba_cache_dir: str = "") -> Path:
+    """Call one kernel in a fresh interpreter with these cache settings ("" is unset); the kernels module's path."""
+    env = {**os.environ, "XDG_CACHE_HOME": str(xdg_cache_home), "NUMBA_CACHE_DIR": numba_cache_dir}
+    done = subprocess.run([sys.executable, "-c", CALL_A_KERNEL], env=env, capture_output=True, text=True, check=True)
+    return Path(done.stdout.strip().splitlines()[-1])
+
+
+def _indexes(folder: Path) -> list[Path]:
+    return list(folder.rglob("kernels.quat_rows_to_mat*.nbi"))
+
+
+def test_compiled_kernels_are_cached_in_the_users_cache_not_in_the_installed_package(tmp_path):
+    """An installed package stays as pip wrote it (files written beside it outlive `pip uninstall` and shadow a
+    later editable install), and a user's own NUMBA_CACHE_DIR still wins."""
+    stamp = time.time()
+    module = _call_a_kernel(tmp_path / "xdg")
+    assert _indexes(tmp_path / "xdg" / "wavelander" / "numba")
+    assert [f for f in _indexes(module.parent) if f.stat().st_mtime >= stamp] == []
+    _call_a_kernel(tmp_path / "xdg2", numba_cache_dir=str(tmp_path / "own"))
+    assert _indexes(tmp_path / "own") and not (tmp_path / "xdg2").exists()

@@ -8,7 +8,9 @@ fused multiply-add), so it gives the same bits; tests/test_sim_kernels.py checks
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any, TypeVar, cast
 
 import numba
@@ -16,11 +18,22 @@ import numpy as np
 
 F = TypeVar("F", bound=Callable[..., Any])
 
+CACHE_DIR = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "wavelander" / "numba"
+"""Where the compiled kernels are cached unless NUMBA_CACHE_DIR says otherwise: a user folder, not numba's default
+beside the module, which writes into an installed package; `pip uninstall` leaves those files behind, and the
+leftover folder then shadows a later editable install."""
+
 
 def jit(function: F) -> F:
-    """Compile once per machine (cached beside the module), release the GIL, keep IEEE arithmetic (no fastmath);
-    typed as the plain function, so that callers are checked against its signature."""
-    return cast(F, numba.njit(cache=True, nogil=True)(function))
+    """Compile once per machine (cached in CACHE_DIR), release the GIL, keep IEEE arithmetic (no fastmath); typed
+    as the plain function, so that callers are checked against its signature. numba fixes a function's cache folder
+    when it is decorated, so the folder is set for the decoration only and other numba code keeps its own."""
+    chosen = numba.config.CACHE_DIR
+    numba.config.CACHE_DIR = chosen or str(CACHE_DIR)
+    try:
+        return cast(F, numba.njit(cache=True, nogil=True)(function))
+    finally:
+        numba.config.CACHE_DIR = chosen
 
 
 def floats(a: Any) -> np.ndarray:
