@@ -28,12 +28,13 @@ def jit(function: F) -> F:
     """Compile once per machine (cached in CACHE_DIR), release the GIL, keep IEEE arithmetic (no fastmath); typed
     as the plain function, so that callers are checked against its signature. numba fixes a function's cache folder
     when it is decorated, so the folder is set for the decoration only and other numba code keeps its own."""
-    chosen = numba.config.CACHE_DIR
-    numba.config.CACHE_DIR = chosen or str(CACHE_DIR)
+    config: Any = numba.config  # its settings are set at import, so type checkers do not see them
+    chosen = config.CACHE_DIR
+    config.CACHE_DIR = chosen or str(CACHE_DIR)
     try:
         return cast(F, numba.njit(cache=True, nogil=True)(function))
     finally:
-        numba.config.CACHE_DIR = chosen
+        config.CACHE_DIR = chosen
 
 
 def floats(a: Any) -> np.ndarray:
