@@ -1,4 +1,5 @@
-"""A sweep end to end with tiny budgets: parent and child runs, the summary, a failed cell, resume, joblib."""
+"""A sweep end to end with tiny budgets: parent and child runs, the summary, a failed cell, resume (an interrupted
+evaluation included), joblib."""
 
 from __future__ import annotations
 
@@ -63,8 +64,25 @@ def test_sweep_runs_cells_in_parallel_survives_a_failed_cell_and_resumes(tmp_pat
     assert code == 1, output
     assert "finished before: skipped" in output
 
-    (next(p for p in (sweep / "cells").iterdir() if p.name.startswith("ppo.activation-elu")) / "result.json").unlink()
+    # An interrupt leaves the cell FAILED and its evaluation KILLED part-way, with a last line cut short: the re-run
+    # trains nothing, keeps the episodes already flown (a kept one is marked) and flies only the rest, to the same rows.
+    cell = next(p for p in (sweep / "cells").iterdir() if p.name.startswith("ppo.activation-elu"))
+    episodes = cell / "evaluate" / "seed-0" / "episodes.csv"
+    header, kept, cut, *rest = episodes.read_text().splitlines(keepends=True)
+    marked = kept.replace(kept.rsplit(",", 1)[1], "0.123456\n")
+    episodes.write_text(header + marked + cut[: len(cut) // 2])
+    (cell / "evaluate" / "seed-0" / "status.json").write_text(json.dumps({"status": "KILLED"}))
+    (cell / "result.json").write_text(json.dumps({"status": "FAILED"}))
     code, output = _sweep(tmp_path)
     assert code == 1, output
     assert _exported_at(sweep, "ppo.activation-elu") == exported
+    assert episodes.read_text().splitlines(keepends=True) == [header, marked, cut, *rest]
     assert [r["status"] for r in json.loads((sweep / "ablation.json").read_text())] == ["FINISHED", "FAILED"]
+
+    # A cell that failed after its evaluation finished reuses it.
+    evaluated = episodes.stat().st_mtime_ns
+    (cell / "result.json").unlink()
+    code, output = _sweep(tmp_path)
+    assert code == 1, output
+    assert episodes.stat().st_mtime_ns == evaluated
+    assert json.loads((cell / "result.json").read_text())["status"] == "FINISHED"

@@ -15,8 +15,11 @@ from typing import Any
 from wavelander import atomic
 from wavelander.ablation.plan import eval_overrides as plan_eval_overrides
 from wavelander.config.compose import compose, quote_value
+from wavelander.errors import ConfigError
+from wavelander.evaluation.resume import PLAN_FILE
 from wavelander.runtime.registry import run_stage, stage_overrides
 from wavelander.runtime.run_context import RunContext
+from wavelander.stages.evaluate import resume_dir
 from wavelander.training.checkpoint import periodic_checkpoints
 
 PLAN = "cells.json"
@@ -52,6 +55,26 @@ def train_policy(train_dir: Path, overrides: list[str], ctx: RunContext) -> Path
     return run_stage("train", compose(overrides), overrides, parent_run_id=ctx.mlflow_run_id, run_dir=train_dir)
 
 
+def evaluate_policy(eval_dir: Path, overrides: list[str], ctx: RunContext) -> Path:
+    """Evaluate one seed's policy into eval_dir: reused when it finished before under the same plan, resumed with
+    its finished episodes kept when it was interrupted, flown from scratch otherwise (a first run, or a policy that
+    trained again and so has another plan)."""
+    if (eval_dir / PLAN_FILE).is_file():
+        resumed = [*overrides, f"resume={quote_value(str(eval_dir))}"]
+        try:
+            resume_dir(compose(resumed), resumed)
+        except ConfigError:
+            ctx.console.print(f"{eval_dir} was evaluated with another plan: evaluating again")
+        else:
+            status = read_result(eval_dir, "status.json") or {}
+            if status.get("status") == "FINISHED" and (eval_dir / "summary.json").is_file():
+                ctx.console.print(f"{eval_dir} finished before: reused")
+                return eval_dir
+            ctx.console.print(f"{eval_dir} was interrupted: resuming, its finished episodes kept")
+            overrides = resumed
+    return run_stage("evaluate", compose(overrides), overrides, parent_run_id=ctx.mlflow_run_id, run_dir=eval_dir)
+
+
 def run_cell(sweep_dir: Path, index: int, parent_run_id: str | None, threads: int | None = None) -> dict[str, Any]:
     """Run cell `index` of the plan in sweep_dir and write its result.json."""
     plan = read_plan(sweep_dir)
@@ -79,13 +102,7 @@ def run_cell(sweep_dir: Path, index: int, parent_run_id: str | None, threads: in
                 seed = plan["eval_seed"] + offset
                 train_dir = train_policy(cell_dir / "train" / f"seed-{seed}", [*base, f"seed={seed}"], ctx)
                 eval_overrides = [*base, *plan_eval_overrides(plan, train_dir / "exported" / "policy.pt")]
-                eval_dir = run_stage(
-                    "evaluate",
-                    compose(eval_overrides),
-                    eval_overrides,
-                    parent_run_id=ctx.mlflow_run_id,
-                    run_dir=cell_dir / "evaluate" / f"seed-{seed}",
-                )
+                eval_dir = evaluate_policy(cell_dir / "evaluate" / f"seed-{seed}", eval_overrides, ctx)
                 result["runs"].append({"train_seed": seed, "train_dir": str(train_dir), "eval_dir": str(eval_dir)})
         result["status"] = "FINISHED"
     except BaseException as error:

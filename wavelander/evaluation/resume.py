@@ -32,11 +32,13 @@ from wavelander.runtime.run_context import flatten
 
 PLAN_FILE = "eval_plan.json"
 """File in an eval run folder that records the identity of its plan."""
-PLACEMENT = ("output_dir", "tracking", "run_name", "resume")
-"""Top-level keys left out of the plan: where a run is written and logged."""
+PLACEMENT = ("output_dir", "tracking", "run_name", "resume", "ablation")
+"""Top-level keys left out of the plan: where a run is written and logged, and how a sweep that runs it is run."""
 HOW = ("threads", "batch_size", "compact_fraction", "traces")
 """eval.* keys left out of the plan: how fast episodes run and what is recorded beside them, not their results
 (the batch-size, compaction and thread invariance is tested)."""
+TRAINING_HOW = ("torch_threads",)
+"""ppo.* keys left out of the plan: how fast a policy trains (an ablation cell sets them per launcher)."""
 TEXT_FIELDS = ("vehicle", "wave", "strategy", "contact")
 INT_FIELDS = ("seed", "retreats")
 BOOL_FIELDS = ("landed", "success")
@@ -77,6 +79,8 @@ def eval_plan(config: RootConfig, vehicles: list[VehicleConfig], waves: list[Wav
         resolved.pop(key, None)
     for key in HOW:
         resolved["eval"].pop(key, None)
+    for key in TRAINING_HOW:
+        resolved["ppo"].pop(key, None)
     if config.eval.policy:
         resolved["eval"]["policy"] = f"sha256 {hashlib.sha256(Path(config.eval.policy).read_bytes()).hexdigest()[:16]}"
     resolved["cells"] = {
