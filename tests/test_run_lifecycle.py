@@ -125,18 +125,23 @@ def test_an_interrupted_train_names_its_folder_and_the_resume_command_that_works
 
 
 @pytest.mark.slow
-def test_sigint_to_the_ablate_parent_alone_ends_its_cell_and_training_runs_killed(tmp_path: Path) -> None:
+@pytest.mark.parametrize("launcher", ["basic", "joblib"])
+def test_sigint_to_the_ablate_parent_alone_ends_its_cell_and_training_runs_killed(tmp_path: Path, launcher) -> None:
     """Ctrl-C reaches the whole foreground group, but `kill -INT <ablate pid>` (or a scheduler) reaches the parent
-    only: it must pass the interrupt on to the launched cells, whose runs would otherwise stay RUNNING."""
+    only: it must pass the interrupt on to the launched cells, whose runs would otherwise stay RUNNING. The runs
+    end on the interrupt itself, not on the SIGTERM that follows STOP_GRACE_S (joblib's workers ignore SIGINT)."""
     environment = {**os.environ, "PYTHONPATH": str(ROOT)}
     environment.pop("MLFLOW_TRACKING_URI", None)
     sweep = ["ablate", "ppo.activation=elu,tanh", *TINY, "ppo.max_iterations=100000", "ppo.save_interval=1"]
+    parallel = ["--launcher", "joblib", "--n-jobs", "2"] if launcher == "joblib" else []
     parent = subprocess.Popen(
-        [sys.executable, "-m", "wavelander", *sweep, f"output_dir={tmp_path}", "--seeds", "1"], env=environment
+        [sys.executable, "-m", "wavelander", *sweep, f"output_dir={tmp_path}", "--seeds", "1", *parallel],
+        env=environment,
     )
+    started = 2 if launcher == "joblib" else 1
     try:
         deadline = time.monotonic() + 600
-        while not list(tmp_path.glob("ablate/*/cells/*/train/*/checkpoints/model_*.pt")):
+        while len({p.parents[3] for p in tmp_path.glob("ablate/*/cells/*/train/*/checkpoints/model_*.pt")}) < started:
             assert parent.poll() is None and time.monotonic() < deadline, "training never checkpointed"
             time.sleep(0.5)
         parent.send_signal(signal.SIGINT)
@@ -144,13 +149,16 @@ def test_sigint_to_the_ablate_parent_alone_ends_its_cell_and_training_runs_kille
     finally:
         parent.kill()
     (sweep_dir,) = (tmp_path / "ablate").iterdir()
-    (cell,) = (sweep_dir / "cells").iterdir()
-    for folder in (sweep_dir, cell, cell / "train" / "seed-0"):
-        assert json.loads((folder / "status.json").read_text())["status"] == "KILLED", folder
+    cells = list((sweep_dir / "cells").iterdir())
+    assert len(cells) == started
+    assert json.loads((sweep_dir / "status.json").read_text())["status"] == "KILLED"
+    for folder in [folder for cell in cells for folder in (cell, cell / "train" / "seed-0")]:
+        assert json.loads((folder / "status.json").read_text()) | {"finished_at": None} == {
+            "status": "KILLED",
+            "error": "interrupted",
+            "finished_at": None,
+        }, folder
     client = _client(tmp_path)
     runs = client.search_runs([client.get_experiment_by_name("wavelander").experiment_id])
-    assert len(runs) == 3 and {r.data.tags["stage"]: r.info.status for r in runs} == {
-        "ablate": "KILLED",
-        "ablate-cell": "KILLED",
-        "train": "KILLED",
-    }
+    assert sorted(r.data.tags["stage"] for r in runs) == sorted(["ablate", *["ablate-cell", "train"] * started])
+    assert {r.info.status for r in runs} == {"KILLED"}

@@ -7,6 +7,8 @@ launcher the user chose; each job runs one cell of the plan in ablation.sweep_di
 from __future__ import annotations
 
 import os
+import signal
+import threading
 from pathlib import Path
 
 import hydra
@@ -19,11 +21,27 @@ register_schemas()
 
 @hydra.main(config_path=str(config_dir()), config_name="config", version_base=None)
 def job(cfg: DictConfig) -> None:
-    """Run one cell; its failure is recorded in its folder and never stops the other jobs."""
-    from wavelander.ablation.cell import run_cell
+    """Run one cell; its failure is recorded in its folder and never stops the other jobs.
 
-    threads = max(1, (os.cpu_count() or 1) // cfg.ablation.n_jobs) if cfg.ablation.launcher != "basic" else None
-    run_cell(Path(cfg.ablation.sweep_dir), int(cfg.ablation.cell), cfg.ablation.parent_run_id, threads)
+    An interrupt stops the sweep. In the basic launcher it propagates. In a parallel launcher's worker (which
+    ignores SIGINT, so the cell takes it back) the cell records it, the worker marks the sweep stopped and returns,
+    and the cells still queued return at once."""
+    from wavelander.ablation.cell import run_cell
+    from wavelander.ablation.launch import STOPPED
+
+    sweep_dir = Path(cfg.ablation.sweep_dir)
+    in_worker = cfg.ablation.launcher != "basic"
+    if in_worker and (sweep_dir / STOPPED).exists():
+        return
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+    threads = max(1, (os.cpu_count() or 1) // cfg.ablation.n_jobs) if in_worker else None
+    try:
+        run_cell(sweep_dir, int(cfg.ablation.cell), cfg.ablation.parent_run_id, threads)
+    except KeyboardInterrupt:
+        if not in_worker:
+            raise
+        (sweep_dir / STOPPED).touch()
 
 
 if __name__ == "__main__":

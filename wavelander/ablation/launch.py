@@ -19,6 +19,9 @@ from wavelander.runtime.run_context import RunContext
 
 STOP_GRACE_S = 60.0
 """Seconds the launched cells get to record an interrupt before they are terminated, then killed."""
+STOPPED = "stopped"
+"""Marker file in the sweep folder: an interrupted worker writes it, so that the cells still queued behind it in
+a parallel launcher return at once instead of starting; each launch removes it."""
 
 
 def check_size(config: RootConfig, sweep: Sweep, yes: bool) -> None:
@@ -69,13 +72,22 @@ def launch(config: RootConfig, ctx: RunContext, indices: list[int]) -> None:
     if settings.launcher == "joblib":
         command.append(f"hydra.launcher.n_jobs={settings.n_jobs}")
     ctx.console.print(f"launching {len(indices)} cell(s) with the {settings.launcher} launcher")
-    run_children(command)
+    (ctx.run_dir / STOPPED).unlink(missing_ok=True)
+    run_children(command, cells_in_workers=settings.launcher != "basic")
 
 
-def run_children(command: list[str]) -> int:
+def _ignore_interrupts() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def run_children(command: list[str], cells_in_workers: bool = False) -> int:
     """Run the launcher in its own process group; an interrupt or SIGTERM of this process is passed on to the
-    whole group as SIGINT (then SIGTERM after STOP_GRACE_S), so that every cell ends its runs KILLED, not stuck."""
-    child = subprocess.Popen(command, start_new_session=True)
+    whole group as SIGINT (then SIGTERM after STOP_GRACE_S), so that every cell ends its runs KILLED, not stuck.
+    Where the cells run in worker processes, the launcher's own process ignores SIGINT: joblib would otherwise kill
+    its workers at once, before their cells record the interrupt."""
+    child = subprocess.Popen(
+        command, start_new_session=True, preexec_fn=_ignore_interrupts if cells_in_workers else None
+    )
     try:
         return child.wait()
     except BaseException:
