@@ -23,19 +23,19 @@ register_schemas()
 def job(cfg: DictConfig) -> None:
     """Run one cell; its failure is recorded in its folder and never stops the other jobs.
 
-    An interrupt stops the sweep. In the basic launcher it propagates. In a parallel launcher's worker (which
-    ignores SIGINT, so the cell takes it back) the cell records it, the worker marks the sweep stopped and returns,
-    and the cells still queued return at once."""
+    An interrupt stops the sweep. Outside joblib it propagates. In a joblib worker (which ignores SIGINT, so the
+    cell takes it back) the cell records it, the worker marks the sweep stopped and returns, and the cells still
+    queued return at once."""
     from wavelander.ablation.cell import run_cell
     from wavelander.ablation.launch import STOPPED
 
     sweep_dir = Path(cfg.ablation.sweep_dir)
-    in_worker = cfg.ablation.launcher != "basic"
+    in_worker = cfg.ablation.launcher == "joblib"
     if in_worker and (sweep_dir / STOPPED).exists():
         return
     if threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGINT, signal.default_int_handler)
-    threads = max(1, (os.cpu_count() or 1) // cfg.ablation.n_jobs) if in_worker else None
+    threads = max(1, (os.cpu_count() or 1) // cfg.ablation.n_jobs) if cfg.ablation.launcher != "basic" else None
     try:
         run_cell(sweep_dir, int(cfg.ablation.cell), cfg.ablation.parent_run_id, threads)
     except KeyboardInterrupt:

@@ -20,8 +20,8 @@ from wavelander.runtime.run_context import RunContext
 STOP_GRACE_S = 60.0
 """Seconds the launched cells get to record an interrupt before they are terminated, then killed."""
 STOPPED = "stopped"
-"""Marker file in the sweep folder: an interrupted worker writes it, so that the cells still queued behind it in
-a parallel launcher return at once instead of starting; each launch removes it."""
+"""Marker file in the sweep folder: an interrupted joblib worker writes it, so that the cells still queued behind it
+return at once instead of starting; each launch removes it."""
 
 
 def check_size(config: RootConfig, sweep: Sweep, yes: bool) -> None:
@@ -73,7 +73,7 @@ def launch(config: RootConfig, ctx: RunContext, indices: list[int]) -> None:
         command.append(f"hydra.launcher.n_jobs={settings.n_jobs}")
     ctx.console.print(f"launching {len(indices)} cell(s) with the {settings.launcher} launcher")
     (ctx.run_dir / STOPPED).unlink(missing_ok=True)
-    run_children(command, cells_in_workers=settings.launcher != "basic")
+    run_children(command, cells_in_workers=settings.launcher == "joblib")
 
 
 def _ignore_interrupts() -> None:
@@ -83,8 +83,8 @@ def _ignore_interrupts() -> None:
 def run_children(command: list[str], cells_in_workers: bool = False) -> int:
     """Run the launcher in its own process group; an interrupt or SIGTERM of this process is passed on to the
     whole group as SIGINT (then SIGTERM after STOP_GRACE_S), so that every cell ends its runs KILLED, not stuck.
-    Where the cells run in worker processes, the launcher's own process ignores SIGINT: joblib would otherwise kill
-    its workers at once, before their cells record the interrupt."""
+    Where the cells run in joblib's worker processes, the launcher's own process ignores SIGINT: joblib would
+    otherwise kill its workers at once, before their cells record the interrupt."""
     child = subprocess.Popen(
         command, start_new_session=True, preexec_fn=_ignore_interrupts if cells_in_workers else None
     )
