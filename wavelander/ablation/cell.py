@@ -16,10 +16,10 @@ from wavelander import atomic
 from wavelander.ablation.plan import eval_overrides as plan_eval_overrides
 from wavelander.config.compose import compose, quote_value
 from wavelander.errors import ConfigError
-from wavelander.evaluation.resume import PLAN_FILE
+from wavelander.evaluation import resume
+from wavelander.evaluation.grid import cell_configs
 from wavelander.runtime.registry import run_stage, stage_overrides
 from wavelander.runtime.run_context import RunContext
-from wavelander.stages.evaluate import resume_dir
 from wavelander.training.checkpoint import periodic_checkpoints
 
 PLAN = "cells.json"
@@ -59,10 +59,10 @@ def evaluate_policy(eval_dir: Path, overrides: list[str], ctx: RunContext) -> Pa
     """Evaluate one seed's policy into eval_dir: reused when it finished before under the same plan, resumed with
     its finished episodes kept when it was interrupted, flown from scratch otherwise (a first run, or a policy that
     trained again and so has another plan)."""
-    if (eval_dir / PLAN_FILE).is_file():
-        resumed = [*overrides, f"resume={quote_value(str(eval_dir))}"]
+    if (eval_dir / resume.PLAN_FILE).is_file():
+        config = compose(overrides)  # its eval.policy is the policy file itself, as the plan hashes it
         try:
-            resume_dir(compose(resumed), resumed)
+            resume.check_same_plan(eval_dir, resume.eval_plan(config, *cell_configs(config, overrides)))
         except ConfigError:
             ctx.console.print(f"{eval_dir} was evaluated with another plan: evaluating again")
         else:
@@ -71,7 +71,7 @@ def evaluate_policy(eval_dir: Path, overrides: list[str], ctx: RunContext) -> Pa
                 ctx.console.print(f"{eval_dir} finished before: reused")
                 return eval_dir
             ctx.console.print(f"{eval_dir} was interrupted: resuming, its finished episodes kept")
-            overrides = resumed
+            overrides = [*overrides, f"resume={quote_value(str(eval_dir))}"]
     return run_stage("evaluate", compose(overrides), overrides, parent_run_id=ctx.mlflow_run_id, run_dir=eval_dir)
 
 
