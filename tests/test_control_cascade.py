@@ -69,6 +69,19 @@ def test_vertical_time_constant_is_inside_the_training_range(name: str) -> None:
 
 
 @pytest.mark.parametrize("name", VEHICLES)
+def test_vertical_time_constant_is_the_training_ranges_mean(name: str) -> None:
+    """Both vehicles fly the vertical response the policy saw most of, not one at the range's slow tail (X2 at
+    0.244 s lost 5-11 points against this, docs/experiments/README.md 08). With m_s and c uniform and independent,
+    E[tau] = E[m_s] E[1/c] = ln(c_max / c_min) / (c_max - c_min)."""
+    cfg, _ = _setup(name)
+    times, vz = vertical_step(cfg.vehicle, DT, step=-0.3)
+    tau = time_constant(times, vz, -0.3)
+    env = cfg.env
+    mean = np.log(env.damping_max / env.damping_min) / (env.damping_max - env.damping_min)
+    assert tau == pytest.approx(mean, rel=0.05), f"{name}: tau = {tau:.3f} s, the training mean {mean:.3f} s"
+
+
+@pytest.mark.parametrize("name", VEHICLES)
 def test_tracks_a_laterally_drifting_pad(name: str) -> None:
     cfg, vehicle = _setup(name)
     velocity = np.array([[0.2, -0.1]])

@@ -1,6 +1,7 @@
 # Bitcraze Crazyflie 2: physical parameters and their sources are in wavelander/sim/assets/cf2.xml.
-# Gains: attitude loop ~20 rad/s natural frequency (damping 0.8); vertical velocity loop kp_z = 5 1/s
-# (time constant ~0.2 s, inside the training env's randomised range, see tests/test_control_cascade.py).
+# Gains: attitude loop ~20 rad/s natural frequency (damping 0.8); vertical velocity loop kp_z = 6.5 1/s, a time
+# constant of 0.152 s: the mean of the training env's randomised range (see tests/test_control_cascade.py and
+# docs/experiments/README.md, 08).
 name: cf2
 source: builtin
 menagerie_path: null
@@ -12,7 +13,7 @@ lateral_kd: 0.0
 lateral_feedforward: 1.0
 lateral_integral_max: 0.5
 lateral_speed_max: 0.5
-vel_kp: [4.0, 4.0, 5.0]
+vel_kp: [4.0, 4.0, 6.5]
 vel_ki: [1.0, 1.0, 0.5]
 vel_kd: [0.0, 0.0, 0.0]
 vel_integral_max: 2.0

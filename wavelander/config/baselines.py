@@ -69,7 +69,8 @@ class PredictiveConfig:
     replan_s: float = bounded(0.2, gt=0.0)
     """Refit and re-time every this many seconds (between refits the last plan stands)."""
     response_tau_s: float = bounded(0.2, ge=0.0)
-    """Assumed vertical velocity time constant (s) when timing the final descent (vehicle gains: ~0.2 s)."""
+    """Assumed vertical velocity time constant (s) when timing the final descent. The vehicles' loops are 0.152 s;
+    0.15 and 0.2 here land within noise of each other there, so the baseline keeps 0.2 (docs/experiments 08)."""
 
     def check(self) -> tuple[list[str], str] | None:
         """The fit needs the minimum history inside the window it keeps."""
@@ -97,4 +98,4 @@ class OracleConfig:
     """Height feedback gain (1/s) on top of the path's feed-forward speed."""
     response_tau_s: float = bounded(0.2, ge=0.0)
     """Vertical velocity lag (s) of the vehicle: the feed-forward looks this far ahead, and no dive may start
-    sooner than this (vehicle gains: ~0.2 s)."""
+    sooner than this (a little above the vehicles' 0.152 s loops; it lands 96-100 % with it)."""

@@ -42,7 +42,7 @@ class VehicleConfig:
     """Anti-windup bound of each lateral position-error integral, in m s."""
     lateral_speed_max: float = bounded(0.5, gt=0.0)
     """Limit of the lateral velocity reference, in m/s."""
-    vel_kp: list[float] = bounded([4.0, 4.0, 5.0], ge=0.0)
+    vel_kp: list[float] = bounded([4.0, 4.0, 6.5], ge=0.0)
     """Velocity PID proportional gains x, y, z (1/s); kp_z sets the vertical time constant, about 1/kp_z."""
     vel_ki: list[float] = bounded([1.0, 1.0, 0.5], ge=0.0)
     """Velocity PID integral gains x, y, z (1/s^2)."""
