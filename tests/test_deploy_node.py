@@ -235,7 +235,7 @@ class FakeLink:
     def send_velocity(self, tel: Telemetry, v_ned: np.ndarray) -> None:
         self.sent.append(np.array(v_ned))
 
-    def command(self, tel: Telemetry, command: int, *params: float) -> None:
+    def command(self, tel: Telemetry, command: int, *params: float, confirmation: int = 0) -> None:
         pass
 
 
@@ -258,6 +258,45 @@ def test_ctrl_c_leaves_the_vehicle_holding():
     assert node.result.outcome == "interrupted"
     assert any(v[2] > 0 for v in link.sent)  # it was descending
     assert all(v == pytest.approx([0.0, 0.0, 0.0]) for v in link.sent[-3:])
+
+
+class LossyCommandLink(FakeLink):
+    """An ArduPilot in LOITER whose radio loses the first `lost` COMMAND_LONGs; the next one switches it to GUIDED."""
+
+    def __init__(self, lost: int) -> None:
+        super().__init__(lambda n, tel: None)
+        self.lost = lost
+        self.confirmations: list[int] = []
+
+    def poll(self, tel: Telemetry, now: float) -> None:
+        super().poll(tel, now)
+        tel.custom_mode = 4 if len(self.confirmations) > self.lost else 5
+
+    def command(self, tel: Telemetry, command: int, *params: float, confirmation: int = 0) -> None:
+        self.confirmations.append(confirmation)
+
+
+def connect_through(link: LossyCommandLink, **changes):
+    from wavelander.deploy.node import OffboardNode
+
+    commander, _ = make_commander(**changes)
+    node = OffboardNode(link, commander, commander.cfg, log=lambda _: None)
+    return node.connect(), node
+
+
+def test_a_lost_mode_command_is_sent_again_with_its_confirmation_counted():
+    link = LossyCommandLink(lost=1)
+    connected, _ = connect_through(link, command_timeout_s=0.2)
+    assert connected
+    assert link.confirmations == [0, 1]
+
+
+def test_a_mode_command_that_stays_unanswered_is_reported_after_its_last_attempt():
+    link = LossyCommandLink(lost=2)
+    connected, node = connect_through(link, command_timeout_s=0.1, command_attempts=2)
+    assert not connected
+    assert link.confirmations == [0, 1]
+    assert "refused the GUIDED mode (no answer within 0.2 s)" in node.result.events[-1]
 
 
 def test_pilot_switching_out_of_guided_stops_the_node():

@@ -176,7 +176,10 @@ class DeployConfig:
     heartbeat_timeout_s: float = bounded(5.0, gt=0.0)
     """Wait this long for the autopilot's first HEARTBEAT."""
     command_timeout_s: float = bounded(3.0, gt=0.0)
-    """Wait this long for a COMMAND_ACK (and the mode in HEARTBEAT) before giving up."""
+    """Wait this long for a COMMAND_ACK (and the mode in HEARTBEAT) before sending the command again."""
+    command_attempts: int = bounded(3, ge=1)
+    """Send a command this many times at most while the autopilot stays silent (the MAVLink command protocol's
+    retransmission, confirmation 0, 1, ...): one lost COMMAND_LONG or ACK must not end the flight. A denial is final."""
     max_duration_s: float = bounded(120.0, gt=0.0)
     """Stop (holding) after this long without touchdown."""
     sim: MavlinkSimConfig = field(default_factory=MavlinkSimConfig)

@@ -103,15 +103,20 @@ class OffboardNode:
         return self.tel.custom_mode == ARDUCOPTER_GUIDED
 
     def _request(self, command: int, params: tuple[float, ...], done: Callable[[], bool], what: str) -> bool:
-        """Send a COMMAND_LONG, then hold until done(); a denial or silence is reported."""
+        """Send a COMMAND_LONG, then hold until done(); resend it while the autopilot is silent, up to
+        command_attempts times; a denial, or silence after the last attempt, is reported."""
         self.tel.acks.pop(command, None)
-        self.link.command(self.tel, command, *params)
         refused = lambda: self.tel.acks.get(command, MAV_RESULT_ACCEPTED) != MAV_RESULT_ACCEPTED  # noqa: E731
-        if self._hold_until(lambda: done() or refused(), self.cfg.command_timeout_s) and not refused():
-            return True
+        for confirmation in range(self.cfg.command_attempts):
+            self.link.command(self.tel, command, *params, confirmation=confirmation)
+            if self._hold_until(lambda: done() or refused(), self.cfg.command_timeout_s):
+                if not refused():
+                    return True
+                break
         result = self.tel.acks.get(command)
         said = "no answer" if result is None else f"MAV_RESULT {result}"
-        self._event(f"the autopilot refused {what} ({said} within {self.cfg.command_timeout_s:.1f} s); holding")
+        waited = (confirmation + 1) * self.cfg.command_timeout_s
+        self._event(f"the autopilot refused {what} ({said} within {waited:.1f} s); holding")
         return False
 
     def connect(self) -> bool:
@@ -261,10 +266,10 @@ class Link:
             0.0,
         )
 
-    def command(self, tel: Telemetry, command: int, *params: float) -> None:
-        """One COMMAND_LONG to the vehicle, unused parameters zero."""
+    def command(self, tel: Telemetry, command: int, *params: float, confirmation: int = 0) -> None:
+        """One COMMAND_LONG to the vehicle, unused parameters zero; confirmation counts retransmissions."""
         values = [float(p) for p in params] + [0.0] * (7 - len(params))
-        self.conn.mav.command_long_send(*tel.target, command, 0, *values)
+        self.conn.mav.command_long_send(*tel.target, command, confirmation, *values)
 
     def close(self) -> None:
         """Close the connection."""
