@@ -71,7 +71,7 @@ vehicle:
   vel_kp:
   - 4.0
   - 4.0
-  - 5.0
+  - 6.5
   vel_ki:
   - 1.0
   - 1.0
@@ -119,7 +119,7 @@ ppo:
   name: cpu
   num_envs: 1024
   num_steps_per_env: 32
-  max_iterations: 100
+  max_iterations: 200
   actor_hidden_dims:
   - 128
   - 64
@@ -303,6 +303,7 @@ deploy:
     y_m: 0.0
   heartbeat_timeout_s: 5.0
   command_timeout_s: 3.0
+  command_attempts: 3
   max_duration_s: 120.0
   sim:
     connect: udpout:127.0.0.1:14540
