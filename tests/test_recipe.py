@@ -28,7 +28,8 @@ def test_experiment_finetune_is_stage_one_plus_the_command_limit_and_the_gear_co
     stage1 = compose(stage_overrides("train", ["experiment=recommended", "device=cpu"]))
     stage2 = compose(stage_overrides("train", ["experiment=finetune", "device=cpu"]))
     assert (stage2.ppo.gamma, stage2.reward, stage2.ppo.select_checkpoint) == (0.999, stage1.reward, "bounds")
-    assert stage2.env.command_rate_max == 0.2 and stage2.ppo.max_iterations == 100
+    assert stage2.env.command_rate_max == 0.2 and stage2.ppo.max_iterations == 200
+    assert compose(stage_overrides("train", ["experiment=smooth", "device=cpu"])).ppo.max_iterations == 100
     assert (stage2.env.gear_half_span_min, stage2.env.gear_half_span_max) == (0.02, 0.12)
     assert stage2.curriculum.name == "none"
     assert (stage1.env.gear_half_span_max, stage1.env.command_rate_max) == (0, None)
