@@ -8,7 +8,7 @@ import pytest
 from wavelander.config import compose
 from wavelander.control.cascade import mix
 from wavelander.control.response import fly, time_constant, vertical_step
-from wavelander.sim.vehicle import load_vehicle
+from wavelander.sim.vehicle import load_vehicle, max_collective_thrust
 
 DT = 0.002
 VEHICLES = ["cf2", "x2"]
@@ -98,7 +98,8 @@ def test_mixer_gives_up_yaw_before_thrust_and_roll_pitch() -> None:
     hover = vehicle.mass * 9.81
     thrust = np.array([hover])
     roll = np.array([[2e-3, 0.0, 0.0]])
-    ctrl = mix(thrust, roll + np.array([[0.0, 0.0, 1.0]]), vehicle)
+    ctrl, cut = mix(thrust, roll + np.array([[0.0, 0.0, 1.0]]), vehicle)
+    assert not cut[0]
     wrench = vehicle.allocation @ ctrl[0]
     assert wrench[0] == pytest.approx(hover, rel=1e-9)
     assert wrench[1] == pytest.approx(2e-3, rel=1e-9)
@@ -109,8 +110,27 @@ def test_mixer_gives_up_yaw_before_thrust_and_roll_pitch() -> None:
 def test_mixer_scales_roll_pitch_before_cutting_thrust() -> None:
     _, vehicle = _setup("x2")
     hover = vehicle.mass * 9.81
-    ctrl = mix(np.array([hover]), np.array([[50.0, 0.0, 0.0]]), vehicle)
+    ctrl, _ = mix(np.array([hover]), np.array([[50.0, 0.0, 0.0]]), vehicle)
     wrench = vehicle.allocation @ ctrl[0]
     assert wrench[0] == pytest.approx(hover, rel=1e-9)
     assert 0 < wrench[1] < 50.0
     assert wrench[2] == pytest.approx(0.0, abs=1e-9)
+
+
+@pytest.mark.parametrize("name", ["cf2", "x2"])
+def test_at_full_thrust_the_vertical_loop_gives_way_to_roll_pitch(name: str) -> None:
+    """Asked for all the thrust and a roll torque that fits only below it, the mixer delivers the torque whole
+    and cuts the thrust as far as that needs (and says so, for the vertical integrator); it never raises the
+    thrust for attitude at the bottom of the range."""
+    _, vehicle = _setup(name)
+    top = max_collective_thrust(vehicle)
+    roll = 0.2 * top * 0.028 if name == "cf2" else 0.2 * top * 0.1
+    ctrl, cut = mix(np.array([top]), np.array([[roll, 0.0, 0.0]]), vehicle)
+    wrench = vehicle.allocation @ ctrl[0]
+    assert wrench[1] == pytest.approx(roll, rel=1e-9)
+    assert 0.5 * top < wrench[0] < top
+    assert cut[0]
+    assert (ctrl >= vehicle.ctrl_min - 1e-12).all() and (ctrl <= vehicle.ctrl_max + 1e-12).all()
+    low, cut_low = mix(np.array([0.0]), np.array([[roll, 0.0, 0.0]]), vehicle)
+    assert (vehicle.allocation @ low[0])[0] == pytest.approx(0.0, abs=1e-12)
+    assert not cut_low[0]

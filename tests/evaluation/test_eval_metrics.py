@@ -63,8 +63,10 @@ def _row(seed: int, success: bool, landed: bool = True, theta: float = 0.05) -> 
         "landed": landed,
         "theta_td": theta if landed else math.nan,
         "impact_speed": 0.3,
+        "touchdown_normal_speed": 0.3 + 0.01 * seed,
+        "touchdown_tangential_speed": 0.02,
         "lateral_offset": 0.01,
-        "time_to_touchdown": 5.0,
+        "time_to_touchdown": 5.0 + seed,
         "max_pad_tilt": 0.4,
         "retreats": 1,
         "command_change": 0.01,
@@ -79,6 +81,9 @@ def test_cell_summary_and_paired_test() -> None:
     assert cell["success_rate"] == 0.5 and cell["landed"] == 3
     assert cell["bins"]["no landing"] == 1 and cell["bins"]["> 0.25"] == 1
     assert cell["success_ci95"] == pytest.approx(wilson_interval(2, 4))
+    assert cell["time_to_land_median"] == 6.0 and cell["time_to_land_p90"] == pytest.approx(6.8)
+    assert cell["median_touchdown_normal_speed"] == pytest.approx(0.31)
+    assert cell["median_touchdown_tangential_speed"] == 0.02 and cell["median_lateral_offset"] == 0.01
     test = paired_test(ours, theirs)
     assert (test["pairs"], test["only_this"], test["only_reference"]) == (4, 1, 1)
     assert test["p_value"] == 1.0

@@ -18,6 +18,7 @@ from wavelander.evaluation.grid import run_grid
 from wavelander.evaluation.metrics import summarise_cell
 from wavelander.evaluation.settle import Settler
 from wavelander.landing.attitude import quat_from_roll_pitch
+from wavelander.motion.drift import deck_drift
 from wavelander.sim.vehicle import load_vehicle
 
 DT = 0.002
@@ -32,12 +33,14 @@ def cf2():
     return settler, -vehicle.gear_point[2]
 
 
-def settle(settler, depth: float, roll: float = 0.0, up: float = 0.0, height: float = 0.0) -> dict:
-    """Settle a CF2 whose gear point is `height` above a level pad at rest, rolled by `roll`, moving up at `up`."""
+def settle(settler, depth: float, roll: float = 0.0, up: float = 0.0, height: float = 0.0, deck: str = "none") -> dict:
+    """Settle a CF2 whose gear point is `height` above a level pad, rolled by `roll`, moving up at `up`, the pad
+    still or moving as disturbance=`deck` (the vehicle moving with it)."""
+    drift = deck_drift(compose([f"disturbance={deck}"]).eval.disturbance)
     qpos = np.r_[0.0, 0.0, depth + height, quat_from_roll_pitch(np.array([roll]), np.array([0.0]))[0]]
-    qvel = np.r_[0.0, 0.0, up, 0.0, 0.0, 0.0]
+    qvel = np.r_[drift.velocity_at(0.0), up, 0.0, 0.0, 0.0]
     pose = np.zeros((400, 3))
-    return settler(qpos, qvel, pose, np.zeros_like(pose), 0, 5, np.zeros(2), DT)
+    return settler(qpos, qvel, pose, np.zeros_like(pose), 0, 5, drift, DT)
 
 
 def test_a_level_touchdown_on_a_level_pad_stays_upright(cf2) -> None:
@@ -56,8 +59,19 @@ def test_a_bounce_that_comes_down_again_counts_as_tipped_over(cf2) -> None:
     assert found["peak_rebound"] > 0.01
 
 
+@pytest.mark.parametrize("deck", ["drift_0.2", "ship_3ms"])
+def test_a_level_touchdown_on_a_moving_deck_stays_upright(cf2, deck: str) -> None:
+    """A vehicle that lands level moving with the deck stays upright on it, at a USV's drift or a ship's speed:
+    the settle model carries the deck's velocity, which a kinematic pad's contacts cannot see."""
+    settler, depth = cf2
+    result = settle(settler, depth, deck=deck)
+    assert not result["tipped_over"]
+    assert result["peak_rebound"] < 0.005
+
+
 def test_landed_upright_leaves_out_successes_that_tipped_over() -> None:
     row = {"landed": True, "theta_td": 0.05, "impact_speed": 0.3, "lateral_offset": 0.0, "time_to_touchdown": 5.0}
+    row |= {"touchdown_normal_speed": 0.3, "touchdown_tangential_speed": 0.01}
     row |= {"max_pad_tilt": 0.1, "retreats": 0, "command_change": 0.0, "contact": "gear"}
     rows = [{**row, "success": True, "tipped_over": tipped} for tipped in (False, False, True)]
     rows.append({**row, "success": False, "tipped_over": False})

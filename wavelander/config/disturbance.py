@@ -13,7 +13,8 @@ from wavelander.config.fields import bounded
 
 @dataclass
 class DisturbanceConfig:
-    """Observation latency, extra noise and drop-outs; a horizontal wind gust; a vehicle mass off its nominal."""
+    """Observation latency, extra noise and drop-outs; a horizontal wind gust; a vehicle mass off its nominal; a
+    deck that moves sideways."""
 
     name: str = "none"
     """Preset label, used in tables and run names."""
@@ -34,6 +35,17 @@ class DisturbanceConfig:
     """Earliest gust onset after the episode start, in seconds (drawn per episode, uniform)."""
     gust_start_max_s: float = bounded(8.0, ge=0.0)
     """Latest gust onset, in seconds."""
+    pad_speed_mps: float = bounded(0.0, ge=0.0, le=15.0)
+    """Speed at which the deck makes way (a drifting USV, a steaming ship), in m/s; the pad translates at it along
+    pad_heading_deg on top of its wave motion (wavelander.motion.drift). 0: a deck that never moves sideways (the
+    paper). The vehicle starts moving with the deck, as one that has been holding station over it."""
+    pad_heading_deg: float = bounded(45.0, ge=-360.0, le=360.0)
+    """Direction of the deck's travel in the world frame, from +x towards +y, in degrees (45: equal x and y, as
+    the WaveLander authors' pad)."""
+    pad_sway_amplitude_m: float = bounded(0.0, ge=0.0, le=5.0)
+    """Amplitude of a slow sinusoidal sway across the heading, in metres (0: none)."""
+    pad_sway_period_s: float = bounded(10.0, gt=0.0)
+    """Period of the sway, in seconds."""
     mass_scale: float = bounded(1.0, gt=0.0, le=3.0)
     """True vehicle mass and inertia x this; the controller starts from the nominal values and learns the hover
     thrust in flight (training covers 0.7-1.3; below vehicle.min_thrust_to_weight the evaluation refuses)."""

@@ -17,7 +17,17 @@ class VehicleConfig:
     """A quadrotor for the MuJoCo evaluation and the gains of its controller (paper, "Platform-Relative ...")."""
 
     name: str = "cf2"
-    """Preset label and builtin MJCF name (cf2 or x2)."""
+    """Preset label (tables, run names); also the model flown unless `model` names another."""
+    model: str | None = None
+    """Builtin MJCF (wavelander/sim/assets/<model>.xml) or Menagerie model flown (cf2 or x2); None: `name`. A
+    variant preset such as cf2_realistic flies model cf2 with its own rotor settings."""
+    rotor_tau_s: float = bounded(0.0, ge=0.0, le=1.0)
+    """First-order lag of each rotor's thrust behind its command, in seconds (MuJoCo actuator dynamics
+    dyntype=filterexact, integrated exactly); 0: ideal motors, thrust follows the command at once (the paper's
+    MuJoCo vehicles)."""
+    rotor_thrust_max_n: float | None = bounded(None, gt=0.0)
+    """Largest thrust of each rotor, in newtons (the rotor actuators' control range), which sets the
+    thrust-to-weight ratio; None: the MJCF's own limit (CF2 0.1488 N, X2 13 N)."""
     source: str = "builtin"
     """'builtin' (the project's MJCF, written from published parameters) or 'menagerie' (Menagerie's model)."""
     menagerie_path: str | None = None
@@ -41,7 +51,8 @@ class VehicleConfig:
     lateral_integral_max: float = bounded(0.5, ge=0.0)
     """Anti-windup bound of each lateral position-error integral, in m s."""
     lateral_speed_max: float = bounded(0.5, gt=0.0)
-    """Limit of the lateral velocity reference, in m/s."""
+    """Limit of the SE(2) PID's velocity reference (the approach relative to the pad), in m/s; the feed-forward of
+    the pad's velocity comes on top, so a moving deck needs no higher limit."""
     vel_kp: list[float] = bounded([4.0, 4.0, 6.5], ge=0.0)
     """Velocity PID proportional gains x, y, z (1/s); kp_z sets the vertical time constant, about 1/kp_z."""
     vel_ki: list[float] = bounded([1.0, 1.0, 0.5], ge=0.0)
@@ -79,6 +90,11 @@ class VehicleConfig:
     min_thrust_to_weight: float = bounded(1.1, gt=0.0)
     """An evaluation refuses a vehicle whose actuators give less than this multiple of its true weight (it could
     not hover and manoeuvre, only sink or sit)."""
+
+    @property
+    def model_name(self) -> str:
+        """The MJCF or Menagerie model this preset flies."""
+        return self.model or self.name
 
     def check(self) -> tuple[list[str], str] | None:
         """The hover-thrust range is a [low, high] pair."""

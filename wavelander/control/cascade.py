@@ -3,8 +3,8 @@
 Lateral SE(2) PID on the pad position error -> horizontal velocity reference; velocity PID with gravity
 compensation -> desired acceleration; thrust direction z_des = a_des / |a_des| under a tilt limit; SE(3) geometric
 attitude control (Lee et al., 2010) -> body torques and collective thrust; a mixer to actuator commands that
-keeps thrust and roll/pitch ahead of yaw when the actuators saturate. Everything runs every physics step; the
-vertical velocity reference comes from the strategy at the control rate.
+keeps roll/pitch ahead of thrust and both ahead of yaw when the actuators saturate. Everything runs every physics
+step; the vertical velocity reference comes from the strategy at the control rate.
 
 The collective thrust is the desired acceleration times the estimated mass, Th / g, where Th is the hover thrust
 learnt in flight (wavelander.control.hover_thrust), so the loop behaves the same at any payload. (PX4 hands the
@@ -35,7 +35,7 @@ from wavelander.control.hover_thrust import (
 )
 from wavelander.sim.kernels import floats
 from wavelander.sim.rotation import cross, mat_vec
-from wavelander.sim.vehicle import Vehicle
+from wavelander.sim.vehicle import Vehicle, max_collective_thrust
 
 
 @dataclass(frozen=True)
@@ -79,13 +79,14 @@ class Gains:
 def lateral_velocity_reference(
     error: np.ndarray, error_rate: np.ndarray, integral: np.ndarray, target_velocity: np.ndarray, gains: Gains
 ) -> tuple[np.ndarray, np.ndarray]:
-    """SE(2) PID v_ref_xy = Kp e + Ki int(e) + Kd de/dt (+ the pad's own velocity, scaled by
-    lateral_feedforward) [B, 2], its norm limited to lateral_speed_max; and where that limit is active [B]."""
+    """SE(2) PID v_ref_xy = Kp e + Ki int(e) + Kd de/dt, its norm limited to lateral_speed_max (the approach
+    relative to the pad), plus the pad's own velocity scaled by lateral_feedforward [B, 2]; and where the limit is
+    active [B]. The limit leaves the feed-forward whole, so a vehicle keeps up with a deck faster than it."""
     kp, ki, kd = gains.lateral
-    v = kp * error + ki * integral + kd * error_rate + gains.lateral_feedforward * target_velocity
+    v = kp * error + ki * integral + kd * error_rate
     norm = np.sqrt(v[:, 0] ** 2 + v[:, 1] ** 2)
     scale = np.minimum(1.0, gains.lateral_speed_max / np.maximum(norm, 1e-12))
-    return v * scale[:, None], scale < 1.0
+    return v * scale[:, None] + gains.lateral_feedforward * target_velocity, scale < 1.0
 
 
 def desired_acceleration(
@@ -147,13 +148,6 @@ def velocity_integral_step(
     return gains.vel_ki * e
 
 
-def max_collective_thrust(vehicle: Vehicle) -> float:
-    """The largest collective thrust (N) the actuators give with no torque."""
-    per_thrust = vehicle.allocation_inverse[:, 0]
-    positive = per_thrust > 0
-    return float(np.min(vehicle.ctrl_max[positive] / per_thrust[positive])) if positive.any() else float("inf")
-
-
 def thrust_along_body_z(ctrl: np.ndarray, vehicle: Vehicle) -> np.ndarray:
     """Collective thrust [B] (N) that actuator commands [B, nu] give, summed actuator by actuator (as the scene
     does) so that each row depends on its own commands only."""
@@ -171,21 +165,38 @@ def _largest_step(base: np.ndarray, direction: np.ndarray, lo: np.ndarray, hi: n
     return np.clip(np.minimum(up, down).min(axis=1), 0.0, 1.0)
 
 
-def mix(thrust: np.ndarray, torque: np.ndarray, vehicle: Vehicle) -> np.ndarray:
-    """Actuator commands [B, nu] for collective thrust [B] and body torque [B, 3], thrust and roll/pitch first.
+def _thrust_give_way(base: np.ndarray, roll_pitch: np.ndarray, per_thrust: np.ndarray, vehicle: Vehicle) -> np.ndarray:
+    """The collective-thrust change k <= 0 [B] (commands base + k * per_thrust) that lets the roll/pitch commands
+    fit under the actuators' upper limits: as far as that takes and no lower than their lower limits allow (PX4's
+    sequential desaturation with air mode off: thrust is only ever reduced for attitude, never raised)."""
+    lo, hi = vehicle.ctrl_min, vehicle.ctrl_max
+    rotor = per_thrust > 0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        up = np.where(rotor, (hi - base - roll_pitch) / per_thrust, np.inf).min(axis=1)
+        down = np.where(rotor, (lo - base - roll_pitch) / per_thrust, -np.inf).max(axis=1)
+    return np.maximum(np.minimum(0.0, up), np.minimum(0.0, down))
 
-    The thrust is cut to what the actuators can give with no torque; then the roll/pitch torque is scaled down
-    until it fits beside that thrust; then the yaw torque is scaled to fit beside both.
+
+def mix(thrust: np.ndarray, torque: np.ndarray, vehicle: Vehicle) -> tuple[np.ndarray, np.ndarray]:
+    """Actuator commands [B, nu] for collective thrust [B] and body torque [B, 3], roll/pitch first, and [B]
+    whether the thrust was cut (at its limit, or given way to roll/pitch: the vertical loop's anti-windup).
+
+    The thrust is cut to what the actuators can give with no torque; then it gives way (downwards only) as far as
+    the roll/pitch torque needs to fit; what still does not fit of the roll/pitch torque is scaled down; then the
+    yaw torque is scaled to fit beside both. Attitude is kept before the vertical loop, yaw given up first.
     """
     inv = vehicle.allocation_inverse
     lo, hi = vehicle.ctrl_min, vehicle.ctrl_max
     per_thrust = inv[:, 0]
-    base = np.clip(thrust, 0.0, max_collective_thrust(vehicle))[:, None] * per_thrust
+    top = max_collective_thrust(vehicle)
+    base = np.clip(thrust, 0.0, top)[:, None] * per_thrust
     roll_pitch = torque[:, 0, None] * inv[:, 1] + torque[:, 1, None] * inv[:, 2]
+    give = _thrust_give_way(base, roll_pitch, per_thrust, vehicle)
+    base = base + give[:, None] * per_thrust
     base = base + _largest_step(base, roll_pitch, lo, hi)[:, None] * roll_pitch
     yaw = torque[:, 2, None] * inv[:, 3]
     base = base + _largest_step(base, yaw, lo, hi)[:, None] * yaw
-    return np.clip(base, lo, hi)
+    return np.clip(base, lo, hi), (thrust >= top) | (give < 0)
 
 
 def constants(vehicle: Vehicle, gains: Gains, dt: float, gravity: float, hover: HoverThrustEstimator) -> Constants:

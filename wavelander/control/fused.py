@@ -111,8 +111,9 @@ def _largest_step(base: np.ndarray, direction: np.ndarray, lo: np.ndarray, hi: n
 
 
 @jit
-def _mix(c: Constants, thrust: float, torque: np.ndarray, ctrl: np.ndarray, scratch: np.ndarray) -> None:
-    """cascade.mix of one row into ctrl [nu] (scratch [2, nu] holds the working commands)."""
+def _mix(c: Constants, thrust: float, torque: np.ndarray, ctrl: np.ndarray, scratch: np.ndarray) -> bool:
+    """cascade.mix of one row into ctrl [nu] (scratch [2, nu] holds the working commands); True where the thrust
+    was cut."""
     inv = c.allocation_inverse
     nu = inv.shape[0]
     base, direction = scratch[0], scratch[1]
@@ -120,6 +121,14 @@ def _mix(c: Constants, thrust: float, torque: np.ndarray, ctrl: np.ndarray, scra
     for j in range(nu):
         base[j] = collective * inv[j, 0]
         direction[j] = torque[0] * inv[j, 1] + torque[1] * inv[j, 2]
+    up, down = np.inf, -np.inf
+    for j in range(nu):
+        if inv[j, 0] > 0:
+            up = _min(up, (c.ctrl_max[j] - base[j] - direction[j]) / inv[j, 0])
+            down = _max(down, (c.ctrl_min[j] - base[j] - direction[j]) / inv[j, 0])
+    give = _max(_min(0.0, up), _min(0.0, down))
+    for j in range(nu):
+        base[j] = base[j] + give * inv[j, 0]
     s = _largest_step(base, direction, c.ctrl_min, c.ctrl_max)
     for j in range(nu):
         base[j] = base[j] + s * direction[j]
@@ -127,6 +136,7 @@ def _mix(c: Constants, thrust: float, torque: np.ndarray, ctrl: np.ndarray, scra
     s = _largest_step(base, direction, c.ctrl_min, c.ctrl_max)
     for j in range(nu):
         ctrl[j] = _clip(base[j] + s * direction[j], c.ctrl_min[j], c.ctrl_max[j])
+    return thrust >= c.max_thrust or give < 0
 
 
 @jit
@@ -196,10 +206,10 @@ def cascade_step(
         rx, ry = target_vxy[b, 0] - velocity[b, 0], target_vxy[b, 1] - velocity[b, 1]
         vx = c.lateral_kp * ex + c.lateral_ki * lateral_integral[b, 0] + c.lateral_kd * rx
         vy = c.lateral_kp * ey + c.lateral_ki * lateral_integral[b, 1] + c.lateral_kd * ry
-        vx = vx + c.lateral_feedforward * target_vxy[b, 0]
-        vy = vy + c.lateral_feedforward * target_vxy[b, 1]
         scale = _min(1.0, c.lateral_speed_max / _max(np.sqrt(vx * vx + vy * vy), 1e-12))
-        v_ref[0], v_ref[1], v_ref[2] = vx * scale, vy * scale, v_ref_z[b]
+        v_ref[0] = vx * scale + c.lateral_feedforward * target_vxy[b, 0]
+        v_ref[1] = vy * scale + c.lateral_feedforward * target_vxy[b, 1]
+        v_ref[2] = v_ref_z[b]
         for i in range(3):
             error_v[i] = v_ref[i] - velocity[b, i]
             rate = (error_v[i] - previous_vel_error[b, i]) / dt if started[b] else 0.0
@@ -215,8 +225,7 @@ def cascade_step(
         along = a_lim[0] * rotation[b, 0, 2] + a_lim[1] * rotation[b, 1, 2] + a_lim[2] * rotation[b, 2, 2]
         thrust = estimate[b] / c.gravity * _max(along, 0.0)
         _torque(c, rotation[b], omega[b], z_des, tau, torque_scratch)
-        _mix(c, thrust, tau, ctrl[b], mix_scratch)
-        high = thrust >= c.max_thrust
+        high = _mix(c, thrust, tau, ctrl[b], mix_scratch)
         low = a_des[2] <= c.min_vertical_accel or along <= 0.0
         for i in range(3):
             e = error_v[i]

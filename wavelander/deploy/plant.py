@@ -20,6 +20,7 @@ from wavelander.config.vehicle import VehicleConfig
 from wavelander.control.cascade import CascadedController, Gains
 from wavelander.landing.episode import check_rates
 from wavelander.landing.touchdown import PadFrame, pad_frame, touchdown_metrics
+from wavelander.motion.drift import deck_drift
 from wavelander.motion.platform import episode_motion
 from wavelander.sim.contact import sphere_contacts
 from wavelander.sim.scene import BatchScene
@@ -84,15 +85,21 @@ class CascadePlant:
         )
         _, self.per_wave = check_rates(config, config.wave.dt)
         self.motion = episode_motion(config.seed, config.wave, [wave_seed], duration_s)
+        self.drift = deck_drift(config.eval.disturbance)
         qpos = np.zeros((1, 7))
         qpos[0, :2] = init_offset
         qpos[0, 2] = self.motion.pose[0, 0, 0] + init_height - self.model.gear_point[2]
         qpos[0, 3] = 1.0
-        self.scene.set_state(qpos, np.zeros((1, 6)))
+        qvel = np.zeros((1, 6))
+        qvel[0, :2] = self.drift.velocity_at(0.0)
+        self.scene.set_state(qpos, qvel)
         self.pad_now = self._pad_at(0)
 
     def _pad_at(self, step: int) -> PadFrame:
-        pad = pad_frame(*self.motion.at(step, self.per_wave), np.zeros((1, 2)))
+        t = step * self.dt
+        pad = pad_frame(
+            *self.motion.at(step, self.per_wave), self.drift.position(t)[None], self.drift.velocity_at(t)[None]
+        )
         self.scene.set_pads(pad.position, pad.quat)
         return pad
 

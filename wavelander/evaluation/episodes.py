@@ -27,6 +27,8 @@ EPISODE_FIELDS = (
     "theta_td",
     "pad_tilt_td",
     "impact_speed",
+    "touchdown_normal_speed",
+    "touchdown_tangential_speed",
     "tipped_over",
     "peak_rebound",
     "lateral_offset",

@@ -176,6 +176,7 @@ def table_markdown(cells: list[dict], waves: list[str], vehicles: list[str], thr
             lines.append(f"| {name} | " + " | ".join(entries) + " |")
             if strategy != "constant" and any(p != "-" for p in p_values):
                 p_lines.append(f"| {name} | " + " | ".join(p_values) + " |")
+    lines += ["", *landing_metrics_markdown(cells, waves, vehicles, strategies)]
     if p_lines:
         lines += [
             "",
@@ -187,6 +188,43 @@ def table_markdown(cells: list[dict], waves: list[str], vehicles: list[str], thr
             *p_lines,
         ]
     return "\n".join(lines) + "\n"
+
+
+def landing_metrics_markdown(
+    cells: list[dict], waves: list[str], vehicles: list[str], strategies: list[str]
+) -> list[str]:
+    """The field's landing metrics per cell, over its landings: time to land, touchdown velocity relative to
+    the pad (normal: closing, tangential: sliding), lateral offset of the gear from the pad centre (medians)."""
+
+    def number(value: float | None, digits: int) -> str:
+        return "-" if value is None else f"{value:.{digits}f}"
+
+    lines = [
+        "Landing metrics over each cell's landings: time from the episode start to touchdown (median / 90th "
+        "percentile), the gear's velocity relative to the pad at touchdown normal and tangential to the pad, and the "
+        "gear's lateral offset from the pad centre (medians).",
+        "",
+        "| Method | Wave | Landed | Time to land (s) | Normal speed (m/s) | Tangential speed (m/s) "
+        "| Lateral offset (m) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for strategy in strategies:
+        for vehicle in vehicles:
+            for wave in waves:
+                cell = next(
+                    (c for c in cells if (c["strategy"], c["vehicle"], c["wave"]) == (strategy, vehicle, wave)), None
+                )
+                if cell is None:
+                    continue
+                name = f"{DISPLAY_NAMES.get(strategy, strategy)} ({vehicle.upper()})"
+                timing = f"{number(cell['time_to_land_median'], 1)} / {number(cell['time_to_land_p90'], 1)}"
+                lines.append(
+                    f"| {name} | {wave} | {cell['landed']}/{cell['episodes']} | {timing} | "
+                    f"{number(cell['median_touchdown_normal_speed'], 2)} | "
+                    f"{number(cell['median_touchdown_tangential_speed'], 2)} | "
+                    f"{number(cell['median_lateral_offset'], 3)} |"
+                )
+    return lines
 
 
 def write_traces(traces: list[Trace], path: Path) -> None:

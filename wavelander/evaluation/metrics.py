@@ -43,7 +43,9 @@ def theta_bins(theta: Iterable[float], landed: Iterable[bool]) -> list[int]:
 
 
 def summarise_cell(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
-    """Success rate with its Wilson interval, theta_td percentiles and bins, and means of one cell's episodes."""
+    """Success rate with its Wilson interval, theta_td percentiles and bins, means of one cell's episodes, and the
+    field's landing metrics over its landings: time to land (median, 90th percentile), the median touchdown speed
+    normal and tangential to the pad, and the median lateral offset."""
     n = len(rows)
     wins = sum(bool(r["success"]) for r in rows)
     upright = sum(bool(r["success"]) and not r.get("tipped_over", False) for r in rows)
@@ -54,6 +56,10 @@ def summarise_cell(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
     def mean(key: str) -> float | None:
         values = [float(r[key]) for r in landed]
         return float(np.mean(values)) if values else None
+
+    def percentile(key: str, q: float) -> float | None:
+        values = [float(r[key]) for r in landed]
+        return float(np.percentile(values, q)) if values else None
 
     return {
         "episodes": n,
@@ -76,6 +82,11 @@ def summarise_cell(rows: Sequence[Mapping[str, Any]]) -> dict[str, Any]:
         "mean_retreats": float(np.mean([r["retreats"] for r in rows])) if rows else None,
         "mean_command_change": float(np.mean([float(r["command_change"]) for r in rows])) if rows else None,
         "hull_contacts": sum(r["contact"] == "hull" for r in rows),
+        "time_to_land_median": percentile("time_to_touchdown", 50),
+        "time_to_land_p90": percentile("time_to_touchdown", 90),
+        "median_touchdown_normal_speed": percentile("touchdown_normal_speed", 50),
+        "median_touchdown_tangential_speed": percentile("touchdown_tangential_speed", 50),
+        "median_lateral_offset": percentile("lateral_offset", 50),
     }
 
 

@@ -18,7 +18,7 @@ import numpy as np
 
 from wavelander.config import RootConfig
 from wavelander.config.vehicle import VehicleConfig
-from wavelander.control.cascade import CascadedController, Gains, max_collective_thrust
+from wavelander.control.cascade import CascadedController, Gains
 from wavelander.errors import ConfigError
 from wavelander.evaluation.disturbances import (
     ObservationChannel,
@@ -33,17 +33,20 @@ from wavelander.evaluation.strategies.oracle import PadFuture
 from wavelander.landing.attitude import tilt_from_quat
 from wavelander.landing.episode import check_rates, episode_streams
 from wavelander.landing.observation import build_observation
-from wavelander.landing.touchdown import gear_kinematics, pad_frame, touchdown_metrics
+from wavelander.landing.touchdown import PadFrame, gear_kinematics, pad_frame, touchdown_metrics
+from wavelander.motion.drift import deck_drift
 from wavelander.motion.multisine import WaveTrajectory, interpolate
 from wavelander.sim.contact import sphere_contacts
 from wavelander.sim.scene import BatchScene
-from wavelander.sim.vehicle import Vehicle, scaled_vehicle
+from wavelander.sim.vehicle import Vehicle, max_collective_thrust, scaled_vehicle
 
 NO_TOUCHDOWN = {
     "success": False,
     "theta_td": float("nan"),
     "pad_tilt_td": float("nan"),
     "impact_speed": float("nan"),
+    "touchdown_normal_speed": float("nan"),
+    "touchdown_tangential_speed": float("nan"),
     "lateral_offset": float("nan"),
     "h_td": float("nan"),
     "contact": "none",
@@ -104,7 +107,7 @@ class EpisodeBatch:
     """B episodes of one vehicle in one batched scene, with every per-episode array the loop needs."""
 
     PER_EPISODE = (
-        "ids", "pose", "rate", "pad_velocity", "strategy_of", "noise", "engaged", "aligned_ticks", "align_time",
+        "ids", "pose", "rate", "strategy_of", "noise", "engaged", "aligned_ticks", "align_time",
         "previous_tilt", "v_ref_z", "going_up", "retreats", "change_sum", "acting_ticks", "max_tilt", "max_body_tilt",
         "done", "gust_start", "gust_direction", "nonfinite",
     )  # fmt: skip
@@ -119,7 +122,6 @@ class EpisodeBatch:
         tracks: dict[str, WaveTrajectory],
         starts: np.ndarray,
         shared: Mapping[str, object],
-        pad_velocity: np.ndarray | None = None,
     ) -> None:
         e = config.eval
         n = len(specs)
@@ -128,7 +130,7 @@ class EpisodeBatch:
         self.ids = np.arange(n)
         self.pose = np.stack([tracks[s.wave].pose[tracks[s.wave].row(s.seed)] for s in specs])
         self.rate = np.stack([tracks[s.wave].rate[tracks[s.wave].row(s.seed)] for s in specs])
-        self.pad_velocity = np.zeros((n, 2)) if pad_velocity is None else np.asarray(pad_velocity, dtype=float)
+        self.drift = deck_drift(e.disturbance)
         self.strategy_names = sorted({s.strategy for s in specs})
         self.strategy_of = np.array([self.strategy_names.index(s.strategy) for s in specs])
         self.pad_future = None
@@ -170,7 +172,9 @@ class EpisodeBatch:
         qpos[:, 0:2] = start[:, 1:3]
         qpos[:, 2] = heave0 + start[:, 0] - vehicle.gear_point[2]
         qpos[:, 3] = 1.0
-        self.scene.set_state(qpos, np.zeros((n, 6)))
+        qvel = np.zeros((n, 6))
+        qvel[:, :2] = self.drift.velocity_at(0.0)
+        self.scene.set_state(qpos, qvel)
 
     def local_rows(self, k: int, mask: np.ndarray) -> np.ndarray:
         """Row indices, within strategy k's own arrays, of the slots selected by mask."""
@@ -185,10 +189,10 @@ class EpisodeBatch:
             setattr(self, name, getattr(self, name)[mask])
         self.controller.keep(mask)
         self.channel.keep(mask)
-        qpos, qvel = self.scene.qpos[mask].copy(), self.scene.qvel[mask].copy()
+        qpos, qvel, rotor = self.scene.qpos[mask].copy(), self.scene.qvel[mask].copy(), self.scene.rotor[mask]
         e = self.config.eval
         self.scene = BatchScene(self.physical, int(mask.sum()), e.pad_half_size_m, e.pad_thickness_m, e.physics_dt)
-        self.scene.set_state(qpos, qvel)
+        self.scene.set_state(qpos, qvel, rotor)
 
 
 def simulate(
@@ -202,19 +206,18 @@ def simulate(
     on_finish: Callable[[list[dict]], None],
     traces: dict[int, Trace] | None = None,
     stop: threading.Event | multiprocessing.synchronize.Event | None = None,
-    pad_velocity: np.ndarray | None = None,
 ) -> None:
     """Run the episodes `specs` of one vehicle to touchdown or time-out, reporting each finished episode's row.
 
     traces maps indices into specs to Trace records to fill; a set `stop` event ends the run early (another
-    worker failed or was interrupted); pad_velocity [B, 2] drifts the pads laterally.
+    worker failed or was interrupted). The pads translate as eval.disturbance's deck motion says.
     """
     e = config.eval
     wave_dt = next(iter(tracks.values())).dt
     per_control, per_wave = check_rates(config, wave_dt)
     hold_ticks = round(e.align_hold_s / config.control_dt)
     limit_steps = round(e.time_limit_s / e.physics_dt)
-    batch = EpisodeBatch(specs, config, vehicle, vehicle_cfg, tracks, starts, shared, pad_velocity)
+    batch = EpisodeBatch(specs, config, vehicle, vehicle_cfg, tracks, starts, shared)
     traces = traces or {}
     step = 0
     while not batch.done.all() and not (stop is not None and stop.is_set()):
@@ -222,8 +225,9 @@ def simulate(
         if e.compact_fraction > 0 and active.sum() < e.compact_fraction * len(active):
             batch.keep(active)
         t = step * e.physics_dt
-        pad_xy = batch.pad_velocity * t
-        pad = pad_frame(*interpolate(batch.pose, batch.rate, step, per_wave), pad_xy)
+        pad_xy = np.broadcast_to(batch.drift.position(t), (len(batch.ids), 2))
+        pad_vxy = np.broadcast_to(batch.drift.velocity_at(t), (len(batch.ids), 2))
+        pad = pad_frame(*interpolate(batch.pose, batch.rate, step, per_wave), pad_xy, pad_vxy)
         body = batch.scene.state()
         position, rotation, velocity, omega = body
         gear, gear_velocity = gear_kinematics(position, rotation, velocity, omega, vehicle)
@@ -250,8 +254,8 @@ def simulate(
                 settled = NOT_SETTLED
                 if ok:
                     qpos, qvel = batch.scene.qpos[i], batch.scene.qvel[i]
-                    pose, rate, drift = batch.pose[i], batch.rate[i], batch.pad_velocity[i]
-                    settled = batch.settler(qpos, qvel, pose, rate, step, per_wave, drift, e.physics_dt)
+                    pose, rate, rotor = batch.pose[i], batch.rate[i], batch.scene.rotor[i]
+                    settled = batch.settler(qpos, qvel, pose, rate, step, per_wave, batch.drift, e.physics_dt, rotor)
                 rows.append(
                     {
                         "vehicle": spec.vehicle,
@@ -275,7 +279,7 @@ def simulate(
             batch.done |= finished
             on_finish(rows)
         if step % per_control == 0:
-            _control_tick(batch, step // per_control, t, h, hdot, pad.quat, position, velocity, pad_xy, hold_ticks)
+            _control_tick(batch, step // per_control, t, h, hdot, pad, position, velocity, hold_ticks)
             for i in np.flatnonzero(~batch.done):
                 trace = traces.get(int(batch.ids[i]))
                 if trace is not None:
@@ -288,7 +292,7 @@ def simulate(
                         engaged=batch.engaged[i],
                         contact=0,
                     )
-        ctrl = batch.controller(position, velocity, rotation, omega, pad_xy, batch.pad_velocity, batch.v_ref_z)
+        ctrl = batch.controller(position, velocity, rotation, omega, pad_xy, pad_vxy, batch.v_ref_z)
         batch.scene.apply(ctrl, rotation)
         if e.disturbance.gust_accel > 0:
             mass = np.full(len(batch.ids), batch.physical.mass)
@@ -304,20 +308,19 @@ def _control_tick(
     t: float,
     h: np.ndarray,
     hdot: np.ndarray,
-    pad_quat: np.ndarray,
+    pad: PadFrame,
     position: np.ndarray,
     velocity: np.ndarray,
-    pad_xy: np.ndarray,
     hold_ticks: int,
 ) -> None:
     """Strategy step at the control rate: observation, lateral-alignment latch, v_ref_z, retreat count."""
     config, e = batch.config, batch.config.eval
     if tick == 0:
-        batch.previous_tilt = tilt_from_quat(pad_quat)
-    obs, batch.previous_tilt = build_observation(h, hdot, pad_quat, batch.previous_tilt, config.control_dt)
+        batch.previous_tilt = tilt_from_quat(pad.quat)
+    obs, batch.previous_tilt = build_observation(h, hdot, pad.quat, batch.previous_tilt, config.control_dt)
     obs = batch.channel(tick, obs + batch.noise[:, tick])
-    offset = np.hypot(*(position[:, :2] - pad_xy).T)
-    speed = np.hypot(*(velocity[:, :2] - batch.pad_velocity).T)
+    offset = np.hypot(*(position[:, :2] - pad.position[:, :2]).T)
+    speed = np.hypot(*(velocity[:, :2] - pad.velocity[:, :2]).T)
     aligned = (offset <= e.align_radius_m) & (speed <= e.align_speed_mps)
     batch.aligned_ticks = np.where(aligned, batch.aligned_ticks + 1, 0)
     engage = ~batch.engaged & ~batch.done & (batch.aligned_ticks > hold_ticks)

@@ -19,6 +19,7 @@ import numpy as np
 from wavelander.config.settle import SettleConfig
 from wavelander.config.vehicle import VehicleConfig
 from wavelander.landing.touchdown import pad_frame
+from wavelander.motion.drift import DeckDrift
 from wavelander.sim.scene import contact_scene
 from wavelander.sim.vehicle import Vehicle, vehicle_spec
 
@@ -66,21 +67,33 @@ class Settler:
         rate: np.ndarray,
         step: int,
         per_wave: int,
-        pad_velocity: np.ndarray,
+        drift: DeckDrift,
         physics_dt: float,
+        rotor: np.ndarray | None = None,
     ) -> dict[str, Any]:
         """tipped_over and peak_rebound (m) of one episode from its state at first contact (free-joint qpos [7],
-        qvel [6]) at physics step `step`, its pad motion pose and rate [T + 1, 3] and lateral drift velocity [2]."""
+        qvel [6], and the rotors' delivered outputs [nu] where they lag) at physics step `step`, its pad motion
+        pose and rate [T + 1, 3] and its deck's lateral motion.
+
+        A moving deck is settled in the frame that moves on at the deck's velocity at first contact (inertial, so
+        the same physics; a sway's slow acceleration left out): the kinematic mocap pad then carries no velocity
+        that its contacts cannot see."""
         if self.steps == 0:
             return dict(NOT_SETTLED)
         ticks = step + np.arange(self.steps + 1)
         k = np.minimum(ticks // per_wave, pose.shape[0] - 1)
         frac = np.where(k < pose.shape[0] - 1, (ticks % per_wave) / per_wave, 0.0)[:, None]
         following = pose[np.minimum(k + 1, pose.shape[0] - 1)]
-        pad = pad_frame((1.0 - frac) * pose[k] + frac * following, rate[k], pad_velocity * ticks[:, None] * physics_dt)
+        times = ticks * physics_dt
+        carried = drift.velocity_at(times[0])
+        pad_xy = drift.position(times) - carried * (times - times[0])[:, None]
+        pad = pad_frame((1.0 - frac) * pose[k] + frac * following, rate[k], pad_xy)
         data = self.data
         mujoco.mj_resetData(self.model, data)
         data.qpos[:7], data.qvel[:6] = qpos, qvel
+        data.qvel[:2] -= carried
+        if self.model.na and rotor is not None:
+            data.act[:] = rotor
         data.ctrl[:] = self.idle
         body_z = np.empty((self.steps, 3))
         spheres = np.empty((self.steps, len(self.spheres), 3))

@@ -32,13 +32,36 @@ class PadFrame:
     """[B, 3, 3] pad-to-world rotation."""
     heave_rate: np.ndarray
     """[B] vertical velocity of the pad in m/s."""
+    velocity: np.ndarray
+    """[B, 3] world velocity of the pad centre (its deck drift, its heave rate), m/s."""
+    angular_velocity: np.ndarray
+    """[B, 3] world angular velocity of the pad, rad/s."""
+
+    def point_velocity(self, point: np.ndarray) -> np.ndarray:
+        """World velocity [B, 3] of the pad's material point at world positions point [B, 3]."""
+        return self.velocity + np.cross(self.angular_velocity, point - self.position)
 
 
-def pad_frame(pose: np.ndarray, rate: np.ndarray, pad_xy: np.ndarray) -> PadFrame:
-    """The pad frame from a platform pose and rate [B, 3] (heave, roll, pitch) and its horizontal position [B, 2]."""
+def pad_frame(pose: np.ndarray, rate: np.ndarray, pad_xy: np.ndarray, pad_vxy: np.ndarray | None = None) -> PadFrame:
+    """The pad frame from a platform pose and rate [B, 3] (heave, roll, pitch) and its horizontal position and
+    velocity [B, 2] (a still deck where no velocity is given).
+
+    With R = Ry(pitch) Rx(roll), the world angular velocity is pitch_rate e_y + roll_rate Ry(pitch) e_x.
+    """
     quat = quat_from_roll_pitch(pose[:, 1], pose[:, 2])
     position = np.concatenate([pad_xy, pose[:, :1]], axis=1)
-    return PadFrame(position=position, quat=quat, rotation=quat_to_mat(quat), heave_rate=rate[:, 0])
+    horizontal = np.zeros_like(pad_xy) if pad_vxy is None else pad_vxy
+    velocity = np.concatenate([horizontal, rate[:, :1]], axis=1)
+    pitch, roll_rate, pitch_rate = pose[:, 2], rate[:, 1], rate[:, 2]
+    spin = np.stack([roll_rate * np.cos(pitch), pitch_rate, -roll_rate * np.sin(pitch)], axis=1)
+    return PadFrame(
+        position=position,
+        quat=quat,
+        rotation=quat_to_mat(quat),
+        heave_rate=rate[:, 0],
+        velocity=velocity,
+        angular_velocity=spin,
+    )
 
 
 def gear_kinematics(
@@ -65,10 +88,16 @@ def touchdown_metrics(
 
     body: position, rotation, velocity, omega [B, ...] as BatchScene.state gives them; touching [B, S]: which
     collision spheres touch the pad. Each row: success, theta_td (rad), pad_tilt_td (rad), impact_speed (m/s,
-    positive when closing), lateral_offset (m, gear point to pad centre), h_td (m) and contact ('gear' or 'hull').
+    positive when closing), the gear point's velocity relative to the pad's point under it (touchdown_normal_speed
+    along the pad normal, positive when closing, and touchdown_tangential_speed in the pad plane, m/s),
+    lateral_offset (m, gear point to pad centre), h_td (m) and contact ('gear' or 'hull').
     """
     position, rotation, velocity, omega = body
     gear, gear_velocity = gear_kinematics(position, rotation, velocity, omega, vehicle)
+    relative = gear_velocity - pad.point_velocity(gear)
+    normal = pad.rotation[:, :, 2]
+    closing_normal = -(relative * normal).sum(-1)
+    sliding = np.linalg.norm(relative + closing_normal[:, None] * normal, axis=-1)
     mismatch = np.arccos(np.clip((rotation[:, :, 2] * pad.rotation[:, :, 2]).sum(-1), -1.0, 1.0))
     tilt = tilt_from_quat(pad.quat)
     closing = -(gear_velocity[:, 2] - pad.heave_rate)
@@ -79,6 +108,8 @@ def touchdown_metrics(
             "theta_td": float(mismatch[i]),
             "pad_tilt_td": float(tilt[i]),
             "impact_speed": float(closing[i]),
+            "touchdown_normal_speed": float(closing_normal[i]),
+            "touchdown_tangential_speed": float(sliding[i]),
             "lateral_offset": float(np.hypot(*(gear[i, :2] - pad.position[i, :2]))),
             "h_td": float(height[i]),
             "contact": "gear" if touching[i, vehicle.is_gear].any() else "hull",

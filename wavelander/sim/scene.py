@@ -3,7 +3,9 @@
 The batched model holds one free body per episode with the vehicle's compiled inertia, and one mocap pad per
 episode, with contacts and constraints disabled: the rotors act through xfrc_applied (the same wrench about the
 centre of mass as the MJCF's site actuators; tests/sim/test_sim_scene.py checks the equivalence), and touchdown is
-detected by wavelander.sim.contact. This keeps the episodes exactly independent of each other, so results do not
+detected by wavelander.sim.contact. Rotor lag (vehicle.rotor_tau_s) is the MJCF actuators' filterexact dynamics
+done here per row, in MuJoCo's order: the wrench of a step comes from the thrust state at its start, which then
+moves towards the command exactly. This keeps the episodes exactly independent of each other, so results do not
 depend on how they are batched, and one mj_step advances all of them (site actuators would cost O(B^2)).
 """
 
@@ -67,11 +69,19 @@ class BatchScene:
         self.xfrc = self.data.xfrc_applied[1 : n + 1]
         self.gravity = float(-self.model.opt.gravity[2])
         self.allocation = floats(vehicle.allocation)
+        self.rotor_gain = 1.0 - np.exp(-dt / vehicle.rotor_tau) if vehicle.rotor_tau > 0 else 1.0
+        """Fraction of the command-minus-state gap the rotor state closes per step (1: ideal motors)."""
+        self.rotor = np.full((n, vehicle.ctrl_min.shape[0]), np.nan)
+        """[B, nu] each actuator's delivered output (NaN until the first command, which it then starts at: the
+        vehicle was flying before the episode)."""
 
-    def set_state(self, qpos: np.ndarray, qvel: np.ndarray) -> None:
-        """Set free-joint positions [B, 7] (x, y, z, quaternion) and velocities [B, 6] (world linear, body angular)."""
+    def set_state(self, qpos: np.ndarray, qvel: np.ndarray, rotor: np.ndarray | None = None) -> None:
+        """Set free-joint positions [B, 7] (x, y, z, quaternion) and velocities [B, 6] (world linear, body angular),
+        and the rotors' delivered outputs [B, nu] where given."""
         self.qpos[:] = qpos
         self.qvel[:] = qvel
+        if rotor is not None:
+            self.rotor[:] = rotor
 
     def set_pads(self, position: np.ndarray, quat: np.ndarray) -> None:
         """Teleport the mocap pads (position [B, 3], quaternion [B, 4])."""
@@ -86,8 +96,15 @@ class BatchScene:
         return position, rotation, velocity, omega
 
     def apply(self, ctrl: np.ndarray, rotation: np.ndarray) -> None:
-        """Rotor commands [B, nu] as the equivalent world wrench about each centre of mass."""
-        rotor_wrench(floats(ctrl), floats(rotation), self.allocation, self.xfrc)
+        """Rotor commands [B, nu] as the equivalent world wrench about each centre of mass: of the commands
+        themselves for ideal motors, else of the delivered outputs, which then lag towards the commands."""
+        if self.rotor_gain == 1.0:
+            rotor_wrench(floats(ctrl), floats(rotation), self.allocation, self.xfrc)
+            return
+        fresh = np.isnan(self.rotor[:, 0])
+        self.rotor[fresh] = ctrl[fresh]
+        rotor_wrench(floats(self.rotor), floats(rotation), self.allocation, self.xfrc)
+        self.rotor += (ctrl - self.rotor) * self.rotor_gain
 
     def step(self) -> None:
         """One mj_step of every model in the batch."""

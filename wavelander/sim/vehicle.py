@@ -56,14 +56,17 @@ class Vehicle:
     """[S] True for landing-gear spheres."""
     gear_point: np.ndarray
     """[3] the lowest landing-gear point (centre of the feet, at their lowest z): the origin of h."""
+    rotor_tau: float = 0.0
+    """First-order time constant (s) of every actuator's output behind its command (0: none), read from the
+    actuators' filterexact dynamics."""
 
 
 def menagerie_model(cfg: VehicleConfig) -> mujoco.MjSpec:
     """Menagerie's unmodified model: from vehicle.menagerie_path (the model folder or its parent), or through the
     mujoco-menagerie package (which downloads it on first use)."""
-    if cfg.name not in MENAGERIE_FILES:
-        raise ConfigError(f"no Menagerie model for vehicle '{cfg.name}'", fix="use vehicle=cf2 or vehicle=x2")
-    folder, file = MENAGERIE_FILES[cfg.name]
+    if cfg.model_name not in MENAGERIE_FILES:
+        raise ConfigError(f"no Menagerie model for vehicle '{cfg.model_name}'", fix="use vehicle=cf2 or vehicle=x2")
+    folder, file = MENAGERIE_FILES[cfg.model_name]
     if cfg.menagerie_path is None:
         try:
             import mujoco_menagerie
@@ -114,18 +117,42 @@ def _menagerie_spec(cfg: VehicleConfig) -> mujoco.MjSpec:
 def vehicle_spec(cfg: VehicleConfig, physics_dt: float) -> mujoco.MjSpec:
     """The vehicle's MjSpec (one vehicle, with its actuators), at the evaluation's physics step and integrator."""
     if cfg.source == "builtin":
-        path = ASSETS / f"{cfg.name}.xml"
+        path = ASSETS / f"{cfg.model_name}.xml"
         if not path.is_file():
             options = ", ".join(sorted(p.stem for p in ASSETS.glob("*.xml")))
-            raise ConfigError(f"unknown vehicle '{cfg.name}'", fix=f"choose one of vehicle: {options}")
+            raise ConfigError(
+                f"unknown vehicle model '{cfg.model_name}'", fix=f"choose one of vehicle.model: {options}"
+            )
         spec = mujoco.MjSpec.from_file(str(path))
     elif cfg.source == "menagerie":
         spec = _menagerie_spec(cfg)
     else:
         raise ConfigError(f"unknown vehicle.source '{cfg.source}'", fix="use vehicle.source=builtin or menagerie")
+    _set_rotors(spec, cfg)
     spec.option.timestep = physics_dt
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_EULER
     return spec
+
+
+def _set_rotors(spec: mujoco.MjSpec, cfg: VehicleConfig) -> None:
+    """vehicle.rotor_thrust_max_n as the control range of every pure-thrust actuator (gear along z only) and
+    vehicle.rotor_tau_s as first-order dynamics (filterexact) of every actuator."""
+    if cfg.rotor_thrust_max_n is not None:
+        rotors = [a for a in spec.actuators if np.asarray(a.gear)[2] > 0 and not np.asarray(a.gear)[3:5].any()]
+        if cfg.source != "builtin" or not rotors:
+            raise ConfigError(
+                "vehicle.rotor_thrust_max_n applies to the builtin vehicles' rotor actuators only",
+                fix="use vehicle.source=builtin, or leave vehicle.rotor_thrust_max_n=null",
+            )
+        for actuator in rotors:
+            gear_z = float(np.asarray(actuator.gear)[2])
+            actuator.ctrlrange = [0.0, cfg.rotor_thrust_max_n / gear_z]
+    if cfg.rotor_tau_s > 0:
+        for actuator in spec.actuators:
+            actuator.dyntype = mujoco.mjtDyn.mjDYN_FILTEREXACT
+            params = np.zeros(len(actuator.dynprm))
+            params[0] = cfg.rotor_tau_s
+            actuator.dynprm = params
 
 
 def _allocation(model: mujoco.MjModel, body_id: int, com: np.ndarray) -> np.ndarray:
@@ -169,6 +196,7 @@ def vehicle_from_model(model: mujoco.MjModel, name: str) -> Vehicle:
     lowest = (pos[is_gear, 2] - radius[is_gear]).min()
     gear_point = np.array([pos[is_gear, 0].mean(), pos[is_gear, 1].mean(), lowest])
     return Vehicle(
+        rotor_tau=_rotor_tau(model),
         name=name,
         mass=float(model.body_mass[body]),
         com=com,
@@ -186,9 +214,35 @@ def vehicle_from_model(model: mujoco.MjModel, name: str) -> Vehicle:
     )
 
 
+def _rotor_tau(model: mujoco.MjModel) -> float:
+    """The actuators' common filterexact time constant, 0 for ideal ones; mixed dynamics are refused."""
+    kinds = {int(k) for k in model.actuator_dyntype}
+    if kinds == {int(mujoco.mjtDyn.mjDYN_NONE)}:
+        return 0.0
+    taus = set(model.actuator_dynprm[:, 0].tolist())
+    if kinds != {int(mujoco.mjtDyn.mjDYN_FILTEREXACT)} or len(taus) != 1:
+        raise ConfigError(
+            "vehicle actuators must all be ideal or all share one filterexact time constant",
+            fix="give every <general> rotor actuator the same dyntype and dynprm, or set vehicle.rotor_tau_s",
+        )
+    return float(taus.pop())
+
+
 def load_vehicle(cfg: VehicleConfig, physics_dt: float) -> Vehicle:
     """The Vehicle for a config: compile its MJCF (builtin or Menagerie) and extract it."""
     return vehicle_from_model(vehicle_spec(cfg, physics_dt).compile(), cfg.name)
+
+
+def max_collective_thrust(vehicle: Vehicle) -> float:
+    """The largest collective thrust (N) the actuators give with no torque."""
+    per_thrust = vehicle.allocation_inverse[:, 0]
+    positive = per_thrust > 0
+    return float(np.min(vehicle.ctrl_max[positive] / per_thrust[positive])) if positive.any() else float("inf")
+
+
+def thrust_to_weight(vehicle: Vehicle, gravity: float = 9.81) -> float:
+    """The largest collective thrust over the vehicle's weight."""
+    return max_collective_thrust(vehicle) / (vehicle.mass * gravity)
 
 
 def scaled_vehicle(vehicle: Vehicle, mass_scale: float) -> Vehicle:
