@@ -145,12 +145,25 @@ def test_results_do_not_depend_on_batch_size_compaction_or_threads(tmp_path: Pat
         assert all(_same(a, b) for a, b in zip(results[0], other, strict=True))
 
 
-def test_constant_descent_lands_on_a_laterally_drifting_pad() -> None:
-    drift = np.array([[0.1, -0.05]] * 3)
-    rows, config = _run(["wave=30deg"], seeds=3, pad_velocity=drift)
+@pytest.mark.parametrize("deck", ["drift_0.2", "usv_1ms", "ship_3ms"])
+def test_constant_descent_lands_on_a_deck_that_makes_way(deck: str) -> None:
+    """The lateral loop follows a drifting, swaying or steaming deck down to touchdown; the lateral offset is
+    recorded, and the touchdown velocity relative to the moving pad is the descent, not the deck's speed."""
+    rows, config = _run(["wave=30deg", f"disturbance={deck}"], seeds=3)
     for row in rows:
         assert row["landed"] and row["contact"] == "gear"
-        assert row["lateral_offset"] < config.eval.align_radius_m
+        assert 0 <= row["lateral_offset"] < 2 * config.eval.align_radius_m
+        assert 0.05 < row["touchdown_normal_speed"] < 1.0
+        assert row["touchdown_tangential_speed"] < 0.3
+
+
+@pytest.mark.parametrize("name", ["cf2_realistic", "x2_realistic"])
+def test_the_realistic_vehicles_fly_and_land_under_constant_descent(name: str) -> None:
+    rows, _ = _run(["wave=30deg", f"vehicle={name}"], seeds=3)
+    for row in rows:
+        assert row["landed"] and row["contact"] == "gear"
+        assert row["max_body_tilt"] < 0.6
+        assert 0.05 < row["touchdown_normal_speed"] < 1.0
 
 
 def test_observation_noise_is_off_by_default_and_paired_per_seed_when_on() -> None:

@@ -1,4 +1,5 @@
-"""The batched scene: xfrc wrench equals the MJCF's site actuators; the contact geometry equals MuJoCo's."""
+"""The batched scene: xfrc wrench equals the MJCF's site actuators (with their rotor lag where a vehicle has one);
+the contact geometry equals MuJoCo's."""
 
 from __future__ import annotations
 
@@ -16,18 +17,20 @@ from wavelander.sim.vehicle import load_vehicle, vehicle_spec
 DT = 0.002
 
 
-@pytest.mark.parametrize("name", ["cf2", "x2"])
+@pytest.mark.parametrize("name", ["cf2", "x2", "cf2_realistic", "x2_realistic"])
 def test_batched_wrench_reproduces_the_site_actuators(name: str) -> None:
     cfg = compose([f"vehicle={name}"])
     vehicle = load_vehicle(cfg.vehicle, DT)
     model = contact_scene(vehicle_spec(cfg.vehicle, DT), 0.5, 0.05)
+    assert model.na == (4 if "realistic" in name else 0), "rotor lag is MuJoCo's own actuator dynamics"
     data = mujoco.MjData(model)
     data.qpos[:7] = [0.1, -0.2, 5.0, 1, 0, 0, 0]
     data.mocap_pos[0] = [0, 0, -10]
     scene = BatchScene(vehicle, 3, 0.5, 0.05, DT)
-    scene.set_state(np.tile(data.qpos[:7], (3, 1)), np.zeros((3, 6)))
-    rng = np.random.default_rng(0)
     hover = vehicle.mass * 9.81 / 4
+    data.act[:] = hover
+    scene.set_state(np.tile(data.qpos[:7], (3, 1)), np.zeros((3, 6)), np.full((3, 4), hover))
+    rng = np.random.default_rng(0)
     for _ in range(400):
         ctrl = np.clip(hover + rng.normal(0, 0.05 * hover, 4), vehicle.ctrl_min, vehicle.ctrl_max)
         data.ctrl[:] = ctrl

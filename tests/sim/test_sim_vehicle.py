@@ -7,16 +7,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers.menagerie import MENAGERIE, needs_menagerie
 
 from wavelander.config import compose
 from wavelander.control.response import fly
 from wavelander.errors import ConfigError
 from wavelander.sim.vehicle import load_vehicle
-
-MENAGERIE = Path(__file__).resolve().parents[3] / "shared" / "menagerie"
-if not MENAGERIE.is_dir():
-    MENAGERIE = Path("/work/shared/menagerie")
-needs_menagerie = pytest.mark.skipif(not MENAGERIE.is_dir(), reason="no Menagerie copy on this machine")
 
 
 def _vehicle(*overrides: str):

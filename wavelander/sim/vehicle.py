@@ -120,9 +120,7 @@ def vehicle_spec(cfg: VehicleConfig, physics_dt: float) -> mujoco.MjSpec:
         path = ASSETS / f"{cfg.model_name}.xml"
         if not path.is_file():
             options = ", ".join(sorted(p.stem for p in ASSETS.glob("*.xml")))
-            raise ConfigError(
-                f"unknown vehicle model '{cfg.model_name}'", fix=f"choose one of vehicle.model: {options}"
-            )
+            raise ConfigError(f"unknown vehicle '{cfg.model_name}'", fix=f"choose one of vehicle.model: {options}")
         spec = mujoco.MjSpec.from_file(str(path))
     elif cfg.source == "menagerie":
         spec = _menagerie_spec(cfg)
