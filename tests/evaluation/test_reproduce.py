@@ -69,5 +69,13 @@ def test_reproduce_extended_reports_every_strategy_against_the_oracle_and_the_tu
     assert flown["parameters"] == dataclasses.asdict(tuned_strategy("wait_calm", "cf2"))
     assert flown["strategies"] == ["wait_calm"]
     assert flown["cells"][0]["mcnemar_policy_vs_tuned"]["pairs"] == 2
-    for grid in ("wait_calm_tuned_cf2", "oracle_horizon_1s", "disturbance_mass_heavy"):  # each its own table, figures
+    realistic = table.split("## Realistic vehicles (")[1].split("##")[0]
+    assert (
+        "| wavelander | CF2_REALISTIC | 30deg |" in realistic and "ship_ss4" not in realistic and " pts |" in realistic
+    )
+    assert "| CF2_REALISTIC | 30deg | wait_calm |" in table.split("against the tuned rules of their base vehicle")[1]
+    for deck in ("drift_0.2", "usv_1ms", "ship_3ms"):
+        assert f"## Moving deck: {deck}" in table
+    grids = ("wait_calm_tuned_cf2", "oracle_horizon_1s", "disturbance_mass_heavy", "vehicles_realistic")
+    for grid in (*grids, "wait_calm_tuned_cf2_realistic", "deck_ship_3ms"):  # each its own table, figures
         assert {"table.md", "theta_td_bins.png", "theta_td_cdf.png"} <= {p.name for p in (run / grid).iterdir()}

@@ -135,3 +135,33 @@ def policy_behaviour(traces: Sequence[Any], threshold: float, path: Path) -> Non
     axes[-1, 0].set_xlabel("t (s)")
     figure.tight_layout()
     figure.savefig(path, dpi=150)
+
+
+def tilt_sweep(cells: Sequence[Mapping[str, Any]], bounds: Mapping[str, float], path: Path) -> None:
+    """Success against the wave's per-axis tilt bound (deg), one panel per vehicle, one curve per strategy with its
+    Wilson 95 % band: how each strategy degrades as the sea gets up."""
+    vehicles = sorted({c["vehicle"] for c in cells})
+    strategies = sorted({c["strategy"] for c in cells}, key=lambda s: (s != "constant", s))
+    figure, axes = _panels(len(vehicles), 4.2, 3.2)
+    for axis, vehicle in zip(axes, vehicles, strict=True):
+        for strategy in strategies:
+            mine = sorted(
+                (bounds[c["wave"]], c)
+                for c in cells
+                if (c["vehicle"], c["strategy"]) == (vehicle, strategy) and c["wave"] in bounds
+            )
+            if not mine:
+                continue
+            x = np.array([b for b, _ in mine])
+            rate = np.array([100 * c["success_rate"] for _, c in mine])
+            low, high = (np.array([100 * c["success_ci95"][k] for _, c in mine]) for k in (0, 1))
+            (line,) = axis.plot(x, rate, marker="o", markersize=3, label=DISPLAY_NAMES.get(strategy, strategy))
+            axis.fill_between(x, low, high, color=line.get_color(), alpha=0.15, linewidth=0)
+        axis.set_title(vehicle.upper(), fontsize=9)
+        axis.set_xlabel("per-axis roll/pitch bound (deg)")
+        axis.set_ylim(0, 100)
+        axis.grid(alpha=0.3)
+    axes[0].set_ylabel("success, theta_td <= threshold (%)")
+    axes[0].legend(fontsize=7)
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)

@@ -5,8 +5,9 @@ seeds) inside its own run context, then writes reproduction.md: measured success
 the paper's numbers, each method's margin over constant descent next to the paper's margin, and the paired test.
 With --extended it runs the extended grid, the oracle alone at each of FORESIGHT_HORIZONS on the paper's bounds
 (subfolders oracle_horizon_<H>s/), each rule that ships per-vehicle tuned parameters flown with them (subfolders
-<rule>_tuned_<vehicle>/), then the grid again under each of EXTENDED_DISTURBANCES (subfolders disturbance_<name>/),
-and writes one extended.md with a table per run.
+<rule>_tuned_<vehicle>/), the grid again under each of EXTENDED_DISTURBANCES (subfolders disturbance_<name>/), the
+paper's bounds on the realistic vehicles (vehicles_realistic/, with the tuned rules of their base vehicle) and
+under each of MOVING_DECKS (deck_<name>/), and writes one extended.md with a table per run.
 """
 
 from __future__ import annotations
@@ -28,8 +29,16 @@ run: a vehicle 0.6x and 1.45x its nominal mass."""
 FORESIGHT_HORIZONS = (0.5, 1.0, 2.0, 4.0)
 """Oracle horizons (eval.oracle.horizon_s, s) that `reproduce --extended` runs beside the full-horizon oracle: the
 ceiling of a deck-motion predictor of that horizon (issue 27)."""
-FORESIGHT_WAVES = ("30deg", "40deg", "60deg")
-"""The grid's waves on which the horizons run: the paper's bounds (those of them in the grid)."""
+PAPER_WAVES = ("30deg", "40deg", "60deg")
+"""The paper's bounds: the grid's waves (those of them in it) on which the foresight horizons, the realistic
+vehicles and the moving decks run."""
+REALISTIC_VEHICLES = {"cf2": "cf2_realistic", "x2": "x2_realistic"}
+"""The realistic variant (conf/vehicle/) of each paper vehicle that `reproduce --extended` flies beside it (rotor
+lag, a thin thrust margin), into the subfolder vehicles_realistic/."""
+MOVING_DECKS = ("drift_0.2", "usv_1ms", "ship_3ms")
+"""Moving-deck disturbance presets that `reproduce --extended` runs the paper's bounds under (subfolders
+deck_<name>/): the authors' 0.2 m/s per-axis drift, a USV at 1 m/s and a ship at 3 m/s, each with the still deck's
+success beside it."""
 
 
 def _cell(cells: list[dict[str, Any]], strategy: str, vehicle: str, wave: str) -> dict[str, Any] | None:
@@ -150,7 +159,7 @@ def extended_markdown(summary: dict[str, Any], title: str = "# Extended comparis
 def foresight_markdown(summary: dict[str, Any], horizons: dict[float, dict[str, Any]]) -> str:
     """The value of foresight: per (vehicle, wave), the policy's success beside the oracle's at each horizon
     (summaries of oracle-only grids by horizon) and at the full horizon (from summary)."""
-    waves = [w for w in summary["waves"] if w in FORESIGHT_WAVES]
+    waves = [w for w in summary["waves"] if w in PAPER_WAVES]
     lines = [
         f"## The value of foresight ({summary['seeds']} paired seeds per cell)",
         "",
@@ -170,12 +179,14 @@ def foresight_markdown(summary: dict[str, Any], horizons: dict[float, dict[str, 
     return "\n".join(lines) + "\n" + markdown_table(header, body)
 
 
-def tuned_markdown(summary: dict[str, Any], tuned: dict[tuple[str, str], dict[str, Any]]) -> str:
+def tuned_markdown(
+    summary: dict[str, Any], tuned: dict[tuple[str, str], dict[str, Any]], title: str = "## Against the tuned rules"
+) -> str:
     """The policy against each rule tuned per vehicle (summaries of one-strategy grids by (strategy, vehicle)):
     per (vehicle, wave), the rule's success with its defaults (from summary) and tuned, and the policy's margin over
     the tuned rule with the exact paired McNemar p."""
     lines = [
-        f"## Against the tuned rules ({summary['seeds']} paired seeds per cell)",
+        f"{title} ({summary['seeds']} paired seeds per cell)",
         "",
         "Each rule flown with the parameters `wavelander tune` found for that vehicle on tuning seeds of their own "
         "(conf/eval/<rule>/tuned_<vehicle>.yaml), beside its defaults; margin: the policy's success minus the tuned "
@@ -199,4 +210,28 @@ def tuned_markdown(summary: dict[str, Any], tuned: dict[tuple[str, str], dict[st
             entries = [_pct(c["success_rate"]) if c else "-" for c in (policy, default, cell)]
             body.append([vehicle.upper(), wave, strategy, *entries, margin])
     header = ["vehicle", "wave", "rule", "WaveLander", "rule (defaults)", "rule (tuned)", "margin over tuned"]
+    return "\n".join(lines) + "\n" + markdown_table(header, body)
+
+
+def beside_markdown(
+    title: str, note: str, reference: dict[str, Any], other: dict[str, Any], vehicles: dict[str, str], label: str
+) -> str:
+    """Per strategy, (reference vehicle, other vehicle) pair of `vehicles` and wave of `other`: success in the
+    reference grid beside the other grid's, and the change in points."""
+    lines = [f"{title} ({other['seeds']} paired seeds per cell)", "", note, ""]
+    body = []
+    for strategy in other["strategies"]:
+        for base, variant in vehicles.items():
+            for wave in other["waves"]:
+                theirs = _cell(other["cells"], strategy, variant, wave)
+                ours = _cell(reference["cells"], strategy, base, wave)
+                if theirs is None:
+                    continue
+                change = "-" if ours is None else f"{100 * (theirs['success_rate'] - ours['success_rate']):+.0f} pts"
+                low, high = theirs["success_ci95"]
+                text = f"{_pct(theirs['success_rate'])} [{_pct(low)}, {_pct(high)}]"
+                body.append(
+                    [strategy, variant.upper(), wave, _pct(ours["success_rate"]) if ours else "-", text, change]
+                )
+    header = ["strategy", "vehicle", "wave", "reference", label, "change"]
     return "\n".join(lines) + "\n" + markdown_table(header, body)

@@ -136,6 +136,8 @@ def run(config: RootConfig, ctx: RunContext, policy: ExportedPolicy | None = Non
     }
     atomic.write_json(out / "summary.json", summary)
     write_table_and_figures(out, cells, rows, wave_names, vehicle_names, config.eval.success_threshold)
+    if config.eval.name == "tilt_sweep":
+        figures.tilt_sweep(cells, {w.name: w.tilt_bound_deg for w in waves}, out / "tilt_sweep.png")
     if traces:
         write_traces(traces, out / "traces.csv")
         shown = [t for t in traces if t.spec.strategy == "wavelander"] or traces
@@ -161,6 +163,7 @@ def run(config: RootConfig, ctx: RunContext, policy: ExportedPolicy | None = Non
         "table.md",
         "theta_td_bins.png",
         "theta_td_cdf.png",
+        "tilt_sweep.png",
         "traces.csv",
         "policy_behaviour.png",
     ):

@@ -16,7 +16,10 @@ from wavelander.evaluation.metrics import paired_test
 from wavelander.evaluation.reproduction import (
     EXTENDED_DISTURBANCES,
     FORESIGHT_HORIZONS,
-    FORESIGHT_WAVES,
+    MOVING_DECKS,
+    PAPER_WAVES,
+    REALISTIC_VEHICLES,
+    beside_markdown,
     comparison,
     extended_markdown,
     foresight_markdown,
@@ -64,7 +67,7 @@ def disturbed_summary(config: RootConfig, ctx: RunContext, name: str) -> dict[st
 def foresight_summaries(config: RootConfig, ctx: RunContext) -> dict[float, dict[str, Any]]:
     """The oracle alone at each of FORESIGHT_HORIZONS on the grid's paper bounds, each into
     ctx.run_dir/oracle_horizon_<H>s/; none when the grid has no oracle or none of those bounds."""
-    waves = [w for w in config.eval.waves or [] if w in FORESIGHT_WAVES]
+    waves = [w for w in config.eval.waves or [] if w in PAPER_WAVES]
     if "oracle" not in config.eval.strategies or not waves:
         return {}
     found = {}
@@ -75,15 +78,18 @@ def foresight_summaries(config: RootConfig, ctx: RunContext) -> dict[float, dict
     return found
 
 
-def tuned_summaries(config: RootConfig, ctx: RunContext) -> dict[tuple[str, str], dict[str, Any]]:
-    """Each strategy of the grid that ships tuned parameters for a vehicle of the grid (config.presets.tuned_strategy),
-    flown with them on that vehicle's cells into ctx.run_dir/<strategy>_tuned_<vehicle>/, by (strategy, vehicle);
-    each cell carries its paired test against the policy on the same seeds (from the main grid's episodes.csv)."""
-    flown = [episodes.parse_row(raw) for _, raw in episodes.read_lines(ctx.run_dir / episodes.FILE)]
+def tuned_summaries(
+    config: RootConfig, ctx: RunContext, flown_in: str = ".", tuned_for: dict[str, str] | None = None
+) -> dict[tuple[str, str], dict[str, Any]]:
+    """Each strategy of the grid that ships tuned parameters for a vehicle of the grid (config.presets.tuned_strategy;
+    for the vehicles of `tuned_for`, those of the vehicle it names), flown with them on that vehicle's cells into
+    ctx.run_dir/<strategy>_tuned_<vehicle>/, by (strategy, vehicle); each cell carries its paired test against the
+    policy on the same seeds (from the episodes.csv of the grid in ctx.run_dir/`flown_in`)."""
+    flown = [episodes.parse_row(raw) for _, raw in episodes.read_lines(ctx.run_dir / flown_in / episodes.FILE)]
     found = {}
     for strategy in config.eval.strategies:
         for vehicle in config.eval.vehicles or [config.vehicle.name]:
-            tuned = tuned_strategy(strategy, vehicle)
+            tuned = tuned_strategy(strategy, (tuned_for or {}).get(vehicle, vehicle))
             if tuned is None:
                 continue
             one = dataclasses.replace(config.eval, strategies=[strategy], vehicles=[vehicle], **{strategy: tuned})
@@ -103,6 +109,46 @@ def tuned_summaries(config: RootConfig, ctx: RunContext) -> dict[tuple[str, str]
     return found
 
 
+def realistic_sections(config: RootConfig, ctx: RunContext, summary: dict[str, Any]) -> list[str]:
+    """The paper's bounds of the grid flown on the realistic variant of each of its vehicles (REALISTIC_VEHICLES)
+    into ctx.run_dir/vehicles_realistic/, beside the ideal vehicles' success, then each tuned rule of the base
+    vehicle flown on its variant; none when the grid has no such vehicle or bound."""
+    pairs = {v: REALISTIC_VEHICLES[v] for v in config.eval.vehicles or [] if v in REALISTIC_VEHICLES}
+    waves = [w for w in config.eval.waves or [] if w in PAPER_WAVES]
+    if not pairs or not waves:
+        return []
+    grid = dataclasses.replace(config.eval, vehicles=list(pairs.values()), waves=waves)
+    realistic = dataclasses.replace(config, eval=grid)
+    found = grid_summary(realistic, ctx, "vehicles_realistic")
+    note = (
+        "Each strategy on the realistic vehicles (conf/vehicle/<name>_realistic.yaml: rotor lag and a thin thrust "
+        "margin, each figure sourced in its file) beside the paper's ideal-motor vehicles on the same seeds."
+    )
+    sections = [beside_markdown("## Realistic vehicles", note, summary, found, pairs, "realistic")]
+    tuned = tuned_summaries(realistic, ctx, "vehicles_realistic", {r: v for v, r in pairs.items()})
+    if tuned:
+        title = "## Realistic vehicles against the tuned rules of their base vehicle"
+        sections.append(tuned_markdown(found, tuned, title))
+    return sections
+
+
+def deck_sections(config: RootConfig, ctx: RunContext, summary: dict[str, Any]) -> list[str]:
+    """The paper's bounds of the grid under each moving deck of MOVING_DECKS, into ctx.run_dir/deck_<name>/, each
+    beside the still deck's success on the same seeds."""
+    waves = [w for w in config.eval.waves or [] if w in PAPER_WAVES]
+    if not waves:
+        return []
+    vehicles = config.eval.vehicles or [config.vehicle.name]
+    sections = []
+    for name in MOVING_DECKS:
+        grid = dataclasses.replace(config.eval, waves=waves, disturbance=disturbance_preset(name))
+        found = grid_summary(dataclasses.replace(config, eval=grid), ctx, f"deck_{name}")
+        note = f"The deck makes way as disturbance={name} says (conf/disturbance/{name}.yaml), beside a still deck."
+        pairs = {v: v for v in vehicles}
+        sections.append(beside_markdown(f"## Moving deck: {name}", note, summary, found, pairs, name))
+    return sections
+
+
 def run(config: RootConfig, ctx: RunContext) -> None:
     """Run the grid with the shipped policy (or --policy) and write reproduction.md (or extended.md) and json."""
     policy = config.eval.policy or str(shipped_policy())
@@ -119,6 +165,8 @@ def run(config: RootConfig, ctx: RunContext) -> None:
             sections.append(tuned_markdown(summary, tuned))
         for name in EXTENDED_DISTURBANCES:
             sections.append(extended_markdown(disturbed_summary(config, ctx, name), f"## disturbance={name}"))
+        sections += realistic_sections(config, ctx, summary)
+        sections += deck_sections(config, ctx, summary)
         atomic.write_text(ctx.run_dir / "extended.md", "\n".join(sections))
         print_markdown(ctx.console, (ctx.run_dir / "extended.md").read_text())
         ctx.log_artifact(ctx.run_dir / "extended.md")
