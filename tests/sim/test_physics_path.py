@@ -73,3 +73,25 @@ def test_one_seed_lands_alike_through_eval_and_through_the_deploy_plant(tmp_path
     assert deployed["impact_speed"] == pytest.approx(evaluated["impact_speed"], abs=0.05)
     assert deployed["lateral_offset"] == pytest.approx(evaluated["lateral_offset"], abs=1e-3)
     assert deployed["h_td"] == pytest.approx(evaluated["h_td"], abs=1e-3)
+
+
+def test_the_deploy_node_follows_a_deck_that_makes_way_to_touchdown(tmp_path: Path) -> None:
+    """sim-mavlink's and render's plant moves its pad as eval does; with the tag-estimated pad velocity fed
+    forward, the node aligns over a drifting deck and lands on it, as the evaluation's cascade does."""
+    policy = save_policy(tmp_path / "exported", SlowingDescent())
+    config = compose(
+        [
+            "wave=30deg",
+            "disturbance=drift_0.2",
+            f"deploy.policy={policy}",
+            "deploy.tag_period_s=0.02",
+            "deploy.pad_velocity_feedforward=1.0",
+        ]
+    )
+    starts = initial_conditions(config, 1)
+    plant = CascadePlant(config, starts[0, 0], (starts[0, 1], starts[0, 2]), 0, config.eval.time_limit_s)
+    flight = fly_in_process(plant, build_commander(config, lambda _: None), 0.02, config.eval.time_limit_s, true_tag)
+    assert flight.touchdown is not None and flight.touchdown["contact"] == "gear"
+    assert flight.touchdown["lateral_offset"] < config.eval.align_radius_m
+    pad_xy, _ = plant.pad()
+    assert np.hypot(*pad_xy[:2]) > 0.2 * flight.touchdown["time_to_touchdown"], "the deck moved on"

@@ -129,7 +129,8 @@ class Commander:
         if self.previous_tilt is None:
             self.previous_tilt = tilt_from_quat(pad_quat)
         obs, self.previous_tilt = build_observation(h, hdot, pad_quat, self.previous_tilt, self.dt)
-        v_xy = self.lateral(state.lateral_error, state.lateral_rate)
+        pad_velocity = tel.velocity[:2] + state.lateral_rate
+        v_xy = self.lateral(state.lateral_error, state.lateral_rate, pad_velocity)
         aligned = (
             np.hypot(*state.lateral_error) <= self.align_radius_m
             and np.hypot(*state.lateral_rate) <= self.align_speed_mps
@@ -145,15 +146,17 @@ class Commander:
             return self.failsafe(f"policy output is non-finite ({v_z}) for observation {obs[0].round(3).tolist()}", now)
         return Decision(enu_to_ned(np.array([*v_xy, v_z])), "policy", f"engaged: h={state.h:.3f} m")
 
-    def lateral(self, error: np.ndarray, rate: np.ndarray) -> np.ndarray:
-        """The paper's SE(2) PID v_xy = Kp e + Ki int(e) + Kd de/dt with the vehicle's gains, norm-limited: the
-        evaluation cascade's lateral loop (no pad-velocity feed-forward: the node does not know it); like the cascade,
-        the integral stands still while the speed limit is active (no wind-up)."""
+    def lateral(self, error: np.ndarray, rate: np.ndarray, pad_velocity: np.ndarray) -> np.ndarray:
+        """The paper's SE(2) PID v_xy = Kp e + Ki int(e) + Kd de/dt with the vehicle's gains, norm-limited, plus
+        deploy.pad_velocity_feedforward times the tag-estimated pad velocity: the evaluation cascade's lateral loop
+        (which feeds forward the true pad velocity); like the cascade, the integral stands still while the speed
+        limit is active (no wind-up)."""
         g = self.gains
+        feedforward = self.cfg.pad_velocity_feedforward * pad_velocity
         v, limited = lateral_velocity_reference(error[None], rate[None], self.integral[None], np.zeros((1, 2)), g)
         if not limited[0]:
             self.integral = np.clip(self.integral + error * self.dt, -g.lateral_integral_max, g.lateral_integral_max)
-        return v[0]
+        return v[0] + feedforward
 
 
 def gear_offset(config: RootConfig) -> np.ndarray:
