@@ -36,6 +36,7 @@ from wavelander.training.validation import (
     wait_calm,
     without_command_limit,
 )
+from wavelander.training.warm_start import exported_policy_file, load_exported_actor
 
 
 def runner_config(config: RootConfig) -> dict[str, Any]:
@@ -131,8 +132,15 @@ class Trainer:
         return start
 
     def start_from(self, source: str) -> None:
-        """Start from another run's actor and critic weights (normaliser included); the optimiser, the iteration
-        count and the curriculum stay fresh. A missing, corrupt or misfitting checkpoint is a CheckpointError."""
+        """Start from another run's actor and critic weights (normaliser included), or from an exported policy's
+        actor alone (wavelander.training.warm_start); the optimiser, the iteration count and the curriculum stay
+        fresh. A missing, corrupt or misfitting checkpoint is a CheckpointError."""
+        exported = exported_policy_file(source)
+        if exported is not None:
+            load_exported_actor(self.runner.alg.get_policy(), exported)
+            self.runner.current_learning_iteration = 0
+            self.ctx.set_tags({"initialised_from": str(exported.resolve())})
+            return
         checkpoint = resolve_checkpoint(source, self.config, prefer_best=True)
         self.runner.load(str(checkpoint), load_cfg={"actor": True, "critic": True})
         self.runner.current_learning_iteration = 0
