@@ -3,7 +3,10 @@
 The vehicle is a prismatic joint whose closed vertical velocity loop is first order:
 m_s dv/dt = c (v_ref - v), i.e. tau = m_s / c, with the mass scale m_s and the damping gain c drawn per episode.
 c is the velocity loop's proportional gain at nominal mass (a cascaded controller that computes thrust for the
-nominal mass gives exactly this tau when the true mass is m_s times the nominal one).
+nominal mass gives exactly this tau when the true mass is m_s times the nominal one). Optionally the mixer clips
+the thrust to [idle, max] from a thrust-to-weight ratio drawn per episode, and the rotors deliver it through a
+first-order lag drawn per episode (wavelander/training/vertical.py has the equations); by default neither, as in
+the paper.
 """
 
 from __future__ import annotations
@@ -39,6 +42,27 @@ class EnvConfig:
     """Lowest velocity-loop gain c (1/s at nominal mass); the velocity time constant is tau = m_s / c."""
     damping_max: float = bounded(12.0, gt=0.0)
     """Highest velocity-loop gain c; with the default mass range tau spans 0.058 s to 0.43 s."""
+    thrust_to_weight_min: float | None = bounded(None, gt=1.0)
+    """Lowest thrust-to-weight ratio r = T_max / (m g) of the nominal vehicle, drawn per episode in
+    [thrust_to_weight_min, thrust_to_weight_max]: the mixer clips the commanded thrust to at most T_max, so the
+    vehicle of mass scale m_s accelerates upward by at most g (r / m_s - 1). None (with thrust_to_weight_max None):
+    no thrust limit at all, up or down (paper). A Crazyflie 2 is about 1.5-2, an X2-class vehicle about 2-2.5."""
+    thrust_to_weight_max: float | None = bounded(None, gt=1.0)
+    """Highest thrust-to-weight ratio of the nominal vehicle; None together with thrust_to_weight_min."""
+    idle_thrust_fraction: float = bounded(0.0, ge=0.0, lt=1.0)
+    """Idle (lowest) thrust as a fraction of the maximum thrust T_max (as a mixer's idle or minimum throttle is
+    given), when a thrust-to-weight range is set: the vehicle accelerates downward by at most
+    g (1 - idle_thrust_fraction r / m_s); 0 lets it free-fall."""
+    rotor_tau_min_s: float = bounded(0.0, ge=0.0, le=0.5)
+    """Shortest rotor lag, in seconds: the delivered thrust follows the mixer's through a first-order stage of time
+    constant drawn per episode in [rotor_tau_min_s, rotor_tau_max_s], after the velocity loop's tau. 0 with
+    rotor_tau_max_s 0: no lag (paper). Small quadrotor motors lag about 15-80 ms."""
+    rotor_tau_max_s: float = bounded(0.0, ge=0.0, le=0.5)
+    """Longest rotor lag, in seconds."""
+    substeps: int = bounded(10, ge=1)
+    """Physics substeps per control step when a thrust limit or a rotor lag is set (10: 2 ms at 50 Hz, the MuJoCo
+    evaluation's step); the controller holds its thrust command over each. Unused without either: the first-order
+    loop is then integrated exactly over the control step."""
     gear_half_span_min: float = bounded(0.0, ge=0.0)
     """Smallest half-span of the landing gear's square of feet, in metres, drawn per episode: contact is when the
     gear's centre is within gear_clearance of the pad's centre, where a level vehicle's first foot meets
@@ -55,11 +79,38 @@ class EnvConfig:
     """Std of the Gaussian noise on the actor's tilt and tilt rate (the critic sees them clean)."""
 
     def check(self) -> tuple[list[str], str] | None:
-        """Cross-field consistency: ranges must not be inverted."""
+        """Cross-field consistency: ranges must not be inverted; every drawn vehicle must be able to hover."""
         if self.init_height_min > self.init_height_max:
             return ["init_height_min", "init_height_max"], "init_height_min must not exceed init_height_max"
         if self.damping_min > self.damping_max:
             return ["damping_min", "damping_max"], "damping_min must not exceed damping_max"
         if self.gear_half_span_min > self.gear_half_span_max:
             return ["gear_half_span_min", "gear_half_span_max"], "gear_half_span_min must not exceed gear_half_span_max"
+        if self.rotor_tau_min_s > self.rotor_tau_max_s:
+            return ["rotor_tau_min_s", "rotor_tau_max_s"], "rotor_tau_min_s must not exceed rotor_tau_max_s"
+        return self._check_thrust_to_weight()
+
+    def _check_thrust_to_weight(self) -> tuple[list[str], str] | None:
+        """Both ends of the thrust-to-weight range or neither; the heaviest, weakest drawn vehicle must still climb
+        and the lightest, strongest still descend at idle thrust."""
+        low, high = self.thrust_to_weight_min, self.thrust_to_weight_max
+        keys = ["thrust_to_weight_min", "thrust_to_weight_max"]
+        if low is None or high is None:
+            if low is None and high is None:
+                return None
+            return keys, "set both thrust_to_weight_min and thrust_to_weight_max (a thrust limit), or neither (none)"
+        if low > high:
+            return keys, "thrust_to_weight_min must not exceed thrust_to_weight_max"
+        if low <= 1.0 + self.mass_range:
+            return (
+                ["thrust_to_weight_min", "mass_range"],
+                f"thrust_to_weight_min={low} cannot lift the heaviest drawn vehicle (mass scale 1 + mass_range = "
+                f"{1.0 + self.mass_range:g}): raise thrust_to_weight_min above it or lower mass_range",
+            )
+        if self.idle_thrust_fraction * high >= 1.0 - self.mass_range:
+            return (
+                ["idle_thrust_fraction", "thrust_to_weight_max"],
+                "idle thrust lifts the lightest drawn vehicle: idle_thrust_fraction x thrust_to_weight_max must stay "
+                f"below 1 - mass_range = {1.0 - self.mass_range:g}",
+            )
         return None

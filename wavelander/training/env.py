@@ -7,6 +7,13 @@ Model, per environment:
   loop is first order, m_s dv/dt = c (v_ref - v), so tau = m_s / c with the mass scale m_s in
   [1 - env.mass_range, 1 + env.mass_range] and the damping gain c in [env.damping_min, env.damping_max]. Over a
   control step v_ref is constant and the loop is integrated exactly (no substeps, no step-size error).
+- Optionally (training/vertical.py has the equations) the mixer clips the thrust to [idle, max] for a
+  thrust-to-weight ratio r drawn per episode in [env.thrust_to_weight_min, env.thrust_to_weight_max] of the nominal
+  vehicle, the idle thrust env.idle_thrust_fraction of the maximum: the acceleration stays in
+  [g (idle r / m_s - 1), g (r / m_s - 1)]; and the rotors deliver the thrust through a first-order lag drawn per
+  episode in [env.rotor_tau_min_s, env.rotor_tau_max_s], starting at hover thrust. With either, the control step
+  is integrated in env.substeps substeps (vertical_step); with neither (the default, the paper's) exactly as
+  above.
 - v_ref = clip(a, -action_clip, action_clip) of the policy's raw action a, moved from the previous command by at
   most env.command_rate_max when that is set (limit_command, shared with the exported policy), applied after a
   delay of 0 to env.delay_steps_max control steps drawn per episode; the delay buffer starts at hover (0 m/s).
@@ -31,9 +38,10 @@ bootstrap or report them (wavelander.gym).
 
 Randomness: per-episode draws (wave parameters, initial state, delay, mass, damping) come from a NumPy generator,
 per-step draws (OU noise, observation noise) from a torch generator, both seeded from the env's seed, so a seeded
-env replays exactly. The gear half-span has a generator of its own, so that a gear range leaves every other draw
-as it was. On a CUDA device the state, the noise and the rewards stay on the device; the per-episode
-draws cross from the host once per step that resets envs, packed into one copy.
+env replays exactly. The gear half-span, and the thrust-to-weight ratio and rotor lag, have generators of their
+own, so that a gear range or a thrust limit leaves every other draw as it was. On a CUDA device the state, the
+noise and the rewards stay on the device; the per-episode draws cross from the host once per step that resets
+envs, packed into one copy.
 """
 
 from __future__ import annotations
@@ -52,6 +60,7 @@ from wavelander.landing.command import limit_command
 from wavelander.landing.observation import OBSERVATION_SIZE, build_observation
 from wavelander.motion import multisine
 from wavelander.training.reward import TERMS, reward_terms
+from wavelander.training.vertical import accel_bounds, vertical_step
 
 
 class LandingEnv(VecEnv):
@@ -73,6 +82,9 @@ class LandingEnv(VecEnv):
         self.tilt_scale = tilt_scale
         self.rng = np.random.default_rng(np.random.SeedSequence([seed, 0]))
         self.gear_rng = np.random.default_rng(np.random.SeedSequence([seed, 2]))
+        self.thrust_rng = np.random.default_rng(np.random.SeedSequence([seed, 3]))
+        self.thrust_limited = config.env.thrust_to_weight_min is not None
+        self.rotor_lagged = config.env.rotor_tau_max_s > 0.0
         self.generator = torch.Generator(device=device)
         self.generator.manual_seed(int(np.random.SeedSequence([seed, 1]).generate_state(1)[0]))
 
@@ -84,6 +96,11 @@ class LandingEnv(VecEnv):
         self.mass_scale = torch.ones(n, device=device)
         self.damping = torch.ones(n, device=device)
         self.gear_half_span = torch.zeros(n, device=device)
+        self.accel = torch.zeros(n, device=device)
+        self.thrust_to_weight = torch.full((n,), torch.inf, device=device)
+        self.accel_min = torch.full((n,), -torch.inf, device=device)
+        self.accel_max = torch.full((n,), torch.inf, device=device)
+        self.rotor_tau = torch.zeros(n, device=device)
         self.delay = torch.zeros(n, dtype=torch.long, device=device)
         self.commands = torch.zeros(n, config.env.delay_steps_max + 1, device=device)
         self.previous_command = torch.zeros(n, device=device)
@@ -116,9 +133,18 @@ class LandingEnv(VecEnv):
         v_ref = self.commands.gather(1, self.delay[:, None]).squeeze(1)
 
         self._advance_wave()
-        decay = torch.exp(-self.dt / self.tau)
-        self.z = self.z + v_ref * self.dt + (self.v - v_ref) * self.tau * (1.0 - decay)
-        self.v = v_ref + (self.v - v_ref) * decay
+        self.z, self.v, self.accel = vertical_step(
+            self.z,
+            self.v,
+            self.accel,
+            v_ref,
+            self.tau,
+            self.dt,
+            self.accel_min if self.thrust_limited else None,
+            self.accel_max if self.thrust_limited else None,
+            self.rotor_tau if self.rotor_lagged else None,
+            cfg.substeps,
+        )
         self.episode_length_buf += 1
 
         h, hdot, tilt, clean = self._clean_observation()
@@ -221,6 +247,12 @@ class LandingEnv(VecEnv):
         damping = rng.uniform(cfg.damping_min, cfg.damping_max, n)
         delay = rng.integers(0, cfg.delay_steps_max + 1, n)
         gear = self.gear_rng.uniform(cfg.gear_half_span_min, cfg.gear_half_span_max, n)
+        thrust_to_weight = np.full(n, np.inf)
+        low, high = np.full(n, -np.inf), np.full(n, np.inf)
+        if cfg.thrust_to_weight_min is not None and cfg.thrust_to_weight_max is not None:
+            thrust_to_weight = self.thrust_rng.uniform(cfg.thrust_to_weight_min, cfg.thrust_to_weight_max, n)
+            low, high = accel_bounds(thrust_to_weight, cfg.idle_thrust_fraction, mass)
+        rotor_tau = self.thrust_rng.uniform(cfg.rotor_tau_min_s, cfg.rotor_tau_max_s, n)
 
         p, s = self.wave_params, self.wave_state
         fresh_values = [
@@ -240,10 +272,15 @@ class LandingEnv(VecEnv):
             (self.tau, mass / damping),
             (self.delay, delay),
             (self.gear_half_span, gear),
+            (self.thrust_to_weight, thrust_to_weight),
+            (self.accel_min, low),
+            (self.accel_max, high),
+            (self.rotor_tau, rotor_tau),
             (self.previous_tilt, tilt_from_quat(quat_from_roll_pitch(start.pose[:, 1], start.pose[:, 2]))),
         ]
         self._put_rows(ids, fresh_values)
         self.commands[ids] = 0.0
+        self.accel[ids] = 0.0
         self.previous_command[ids] = 0.0
         self.episode_length_buf[ids] = 0
         for term in TERMS:
