@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
 
 from wavelander.config import compose
@@ -44,3 +46,20 @@ def test_an_unknown_recipe_names_the_ones_there_are() -> None:
     with pytest.raises(ConfigError, match="unknown experiment option 'nope'") as error:
         compose(["experiment=nope"])
     assert "recommended" in error.value.one_line()
+
+
+def test_experiment_robust_is_stage_two_plus_thrust_limits_and_rotor_lag_and_the_recipe_has_neither() -> None:
+    """Issue 32's fine-tune: stage 2 of the recipe over real vehicles' thrust margins and rotor lag."""
+    stage2 = compose(stage_overrides("train", ["experiment=finetune", "device=cpu"]))
+    robust = compose(stage_overrides("train", ["experiment=robust", "device=cpu"]))
+    added = {
+        "thrust_to_weight_min": 1.4,
+        "thrust_to_weight_max": 2.5,
+        "idle_thrust_fraction": 0.05,
+        "rotor_tau_min_s": 0.015,
+        "rotor_tau_max_s": 0.08,
+    }
+    assert robust.env == replace(stage2.env, **added)
+    assert (robust.ppo, robust.reward, robust.curriculum) == (stage2.ppo, stage2.reward, stage2.curriculum)
+    for config in (stage2, compose(["reward=paper", "ppo=paper"])):
+        assert (config.env.thrust_to_weight_min, config.env.rotor_tau_max_s) == (None, 0.0)
