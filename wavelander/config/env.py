@@ -104,13 +104,13 @@ class EnvConfig:
         if low <= 1.0 + self.mass_range:
             return (
                 ["thrust_to_weight_min", "mass_range"],
-                f"thrust_to_weight_min={low} cannot lift the heaviest drawn vehicle (mass scale 1 + mass_range = "
-                f"{1.0 + self.mass_range:g}): raise thrust_to_weight_min above it or lower mass_range",
+                f"thrust_to_weight_min={low} cannot lift the heaviest drawn vehicle: it must exceed its mass scale "
+                f"1 + mass_range = {1.0 + self.mass_range:g}",
             )
         if self.idle_thrust_fraction * high >= 1.0 - self.mass_range:
             return (
                 ["idle_thrust_fraction", "thrust_to_weight_max"],
                 "idle thrust lifts the lightest drawn vehicle: idle_thrust_fraction x thrust_to_weight_max must stay "
-                f"below 1 - mass_range = {1.0 - self.mass_range:g}",
+                f"below its mass scale 1 - mass_range = {1.0 - self.mass_range:g}",
             )
         return None
