@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import gymnasium
 import numpy as np
 import pytest
@@ -104,3 +107,89 @@ def test_sb3_infos_carry_the_terminal_observation_and_time_outs() -> None:
             assert infos[row]["TimeLimit.truncated"] is False
             return
     pytest.fail("no episode ended")
+
+
+def test_a_fresh_process_makes_the_env_by_id_after_import_wavelander_or_with_the_module_in_the_id() -> None:
+    """What a client that takes an env id on its command line (CleanRL, rl-baselines3-zoo) can rely on."""
+    for code in (
+        "import gymnasium, wavelander; gymnasium.make('wavelander/Landing-v0').reset(seed=0)",
+        "import gymnasium; gymnasium.make('wavelander.gym:wavelander/Landing-v0').reset(seed=0)",
+        "import wavelander, gymnasium; gymnasium.make_vec('wavelander/Landing-v0', num_envs=2).reset(seed=0)",
+    ):
+        result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+        assert result.returncode == 0, code + "\n" + result.stderr[-2000:]
+
+
+def test_sb3_make_vec_env_trains_on_the_id_with_its_default_rgb_array_render_mode() -> None:
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.env_util import make_vec_env
+
+    env = make_vec_env(wavelander.gym.ENV_ID, n_envs=4, seed=0)
+    assert env.get_attr("render_mode") == ["rgb_array"] * 4
+    model = PPO("MlpPolicy", env, n_steps=64, batch_size=64, n_epochs=1, seed=0, device="cpu")
+    model.learn(total_timesteps=256)
+    assert model.num_timesteps == 256
+    frames = env.get_images()
+    assert len(frames) == 4 and all(f.shape == (96, 96, 3) and f.dtype == np.uint8 for f in frames)
+
+
+def test_rgb_array_frames_show_the_uav_lower_as_it_descends_and_other_render_modes_are_refused() -> None:
+    env = gymnasium.make(wavelander.gym.ENV_ID, render_mode="rgb_array", overrides=["wave=30deg"])
+    env.reset(seed=0)
+    uav_row = lambda frame: int(np.flatnonzero((frame == (200, 40, 40)).all(axis=2).any(axis=1))[0])  # noqa: E731
+    first = uav_row(env.render())
+    for _ in range(30):
+        env.step(np.array([-0.45], dtype=np.float32))
+    assert uav_row(env.render()) > first  # rows count down the frame
+    plain = gymnasium.make(wavelander.gym.ENV_ID)
+    plain.reset(seed=0)
+    assert plain.render() is None
+    with pytest.raises(ConfigError, match="render_mode='human' is not supported"):
+        gymnasium.make_vec(wavelander.gym.ENV_ID, num_envs=2, render_mode="human")
+
+
+def test_the_vector_env_declares_its_autoreset_mode_as_an_attribute_and_masks_final_info() -> None:
+    envs = gymnasium.make_vec(wavelander.gym.ENV_ID, num_envs=32)
+    assert envs.autoreset_mode == AutoresetMode.SAME_STEP
+    envs.reset(seed=1)
+    for _ in range(300):
+        _, _, terminated, truncated, info = envs.step(np.full((32, 1), -0.45, dtype=np.float32))
+        if "final_info" in info:
+            assert np.array_equal(info["_final_info"], terminated | truncated)
+            return
+    pytest.fail("no episode ended")
+
+
+def test_torchrl_wraps_the_vector_env_and_its_specs_check() -> None:
+    from torchrl.envs import GymWrapper
+    from torchrl.envs.utils import check_env_specs
+
+    env = GymWrapper(gymnasium.make_vec(wavelander.gym.ENV_ID, num_envs=4))
+    check_env_specs(env)
+    descend = lambda td: td.set("action", torch.full((4, 1), -0.45))  # noqa: E731
+    rollout = env.rollout(200, descend, break_when_any_done=False)
+    assert rollout.batch_size == (4, 200) and rollout["next", "done"].any()
+
+
+def test_seed_lists_follow_gymnasiums_expansion_of_an_int_and_replay_and_wrong_lengths_are_refused() -> None:
+    envs = gymnasium.make_vec(wavelander.gym.ENV_ID, num_envs=3)
+    from_int, _ = envs.reset(seed=5)
+    assert np.array_equal(envs.reset(seed=[5, 6, 7])[0], from_int)
+    other, _ = envs.reset(seed=[9, 2, 4])
+    assert np.array_equal(envs.reset(seed=[9, 2, 4])[0], other) and not np.array_equal(other, from_int)
+    with pytest.raises(ConfigError, match="reset got 2 seeds for 3 envs"):
+        envs.reset(seed=[1, 2])
+    with pytest.raises(ConfigError, match="some None"):
+        envs.reset(seed=[1, None, 2])
+
+
+def test_vector_observation_wrappers_run_on_the_sync_vectorization_and_refuse_the_batched_one() -> None:
+    from gymnasium.wrappers.vector import NormalizeObservation
+
+    with pytest.raises(ValueError, match="autoreset_mode"):
+        NormalizeObservation(gymnasium.make_vec(wavelander.gym.ENV_ID, num_envs=2))
+    envs = NormalizeObservation(gymnasium.make_vec(wavelander.gym.ENV_ID, num_envs=2, vectorization_mode="sync"))
+    envs.reset(seed=0)
+    for _ in range(300):
+        obs, *_ = envs.step(np.full((2, 1), -0.3, dtype=np.float32))
+    assert obs.shape == (2, 4) and np.isfinite(obs).all()

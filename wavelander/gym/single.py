@@ -15,7 +15,7 @@ from wavelander.gym.vector import LandingVectorEnv
 class LandingGymEnv(gymnasium.Env):
     """A single landing; the step that ends an episode returns its last observation, and reset() starts the next."""
 
-    metadata = {"render_modes": []}  # noqa: RUF012 (Gymnasium declares it an instance attribute, set on the class)
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 50}  # noqa: RUF012 (Gymnasium declares it an instance attribute, set on the class)
 
     def __init__(
         self,
@@ -26,6 +26,8 @@ class LandingGymEnv(gymnasium.Env):
     ) -> None:
         self.vector = LandingVectorEnv(1, overrides, device=device, config=config, render_mode=render_mode)
         self.config = self.vector.config
+        self.render_mode = render_mode
+        self.metadata = {**self.metadata, "render_fps": self.vector.metadata["render_fps"]}
         self.observation_space = self.vector.single_observation_space
         self.action_space = self.vector.single_action_space
 
@@ -44,3 +46,8 @@ class LandingGymEnv(gymnasium.Env):
             ended = {key: final[key][0] for key in ("critic", "touchdown", "success")}
             return info["final_obs"][0], float(reward[0]), bool(terminated[0]), bool(truncated[0]), ended
         return obs[0], float(reward[0]), False, False, {"critic": info["critic"][0]}
+
+    def render(self) -> np.ndarray | None:
+        """The rgb_array frame of the current state (wavelander.gym.render), or None without render_mode."""
+        frames = self.vector.render()
+        return None if frames is None else frames[0]
