@@ -10,6 +10,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from helpers.installed import install_non_editable
 
 import wavelander
 from wavelander.ablation.launch import run_children
@@ -49,3 +50,32 @@ def test_sweep_children_do_not_import_a_wavelander_folder_in_the_working_directo
     code = f"import wavelander, pathlib; pathlib.Path({str(found)!r}).write_text(wavelander.__file__)"
     assert run_children([sys.executable, "-c", code]) == 0
     assert found.read_text() == wavelander.__file__
+
+
+def test_a_package_built_from_a_clone_records_the_clones_commit_at_install(tmp_path: Path) -> None:
+    """`git clone` then `pip install .` (not editable): the wheel carries the commit it was built from, and so does
+    a wheel built from an sdist made in the clone."""
+    clone = tmp_path / "clone"
+    subprocess.run(["git", "clone", "--quiet", str(ROOT), str(clone)], check=True)
+    head = subprocess.run(["git", "-C", str(clone), "rev-parse", "HEAD"], capture_output=True, text=True).stdout
+    sdist = (
+        subprocess.run(
+            [
+                sys.executable,
+                "-c",
+                "import sys; from setuptools import build_meta; print(build_meta.build_sdist(sys.argv[1]))",
+                str(tmp_path / "dist"),
+            ],
+            cwd=clone,
+            capture_output=True,
+            text=True,
+            check=True,
+        )
+        .stdout.strip()
+        .splitlines()[-1]
+    )
+    for name, source in (("from-clone", clone), ("from-sdist", tmp_path / "dist" / sdist)):
+        python = install_non_editable(source, tmp_path / name)
+        out = subprocess.run([str(python), "-c", PROBE, ""], cwd=tmp_path, capture_output=True, text=True, check=True)
+        origin = json.loads(out.stdout)
+        assert (origin["git_commit"], origin["git_dirty"]) == (head.strip(), False), name

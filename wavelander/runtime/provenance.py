@@ -3,38 +3,35 @@
 from __future__ import annotations
 
 import getpass
+import json
 import platform
-import subprocess
 import sys
 from importlib import metadata
 from pathlib import Path
 
+from wavelander.runtime.git_tree import work_tree_state
 from wavelander.runtime.redact import redact
+
+BUILD_RECORD = Path(__file__).resolve().parents[1] / "build_commit.json"
+"""The commit an installed package was built from, written by the build hook (build_hooks.py at the repository's
+top); a source checkout has none."""
 
 PACKAGES = ("wavelander", "torch", "mujoco", "rsl-rl-lib", "mlflow", "hydra-core", "omegaconf", "numpy")
 """Distributions whose versions are recorded with every run."""
 
 
 def git_state() -> tuple[str, bool | None]:
-    """Commit of the source tree this package is imported from, and whether it has uncommitted changes; for an
-    installed package (not a git work tree's own wavelander/) the commit is 'unknown' and the dirty flag None,
-    never a git repository the install happens to sit in."""
-    here = Path(__file__).resolve().parents[1]
+    """Commit of the source tree this package is imported from and whether it has uncommitted changes; for an
+    installed package, the commit and flag its build recorded (BUILD_RECORD); else 'unknown' and None, never the
+    commit of a git repository the install happens to sit in."""
+    state = work_tree_state(Path(__file__).resolve().parents[2])
+    if state is not None:
+        return state
     try:
-        top = subprocess.run(
-            ["git", "-C", str(here), "rev-parse", "--show-toplevel"], capture_output=True, text=True, timeout=10
-        ).stdout.strip()
-        if not top or Path(top).resolve() != here.parent:
-            return "unknown", None
-        commit = subprocess.run(
-            ["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True, text=True, timeout=10, check=True
-        ).stdout.strip()
-        dirty = subprocess.run(
-            ["git", "-C", str(here), "status", "--porcelain"], capture_output=True, text=True, timeout=10, check=True
-        ).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
+        record = json.loads(BUILD_RECORD.read_text())
+        return str(record["git_commit"]), bool(record["git_dirty"])
+    except (OSError, ValueError, KeyError, TypeError):
         return "unknown", None
-    return commit, bool(dirty)
 
 
 def package_versions() -> dict[str, str]:
