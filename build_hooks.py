@@ -27,10 +27,9 @@ def work_tree_state(top: Path) -> tuple[str, bool] | None:
     return module.work_tree_state(top)
 
 
-def write_record(package: Path) -> None:
+def write_record(package: Path, state: tuple[str, bool] | None) -> None:
     """The checkout's commit and dirty flag into package/RECORD; nothing outside a git checkout (an sdist's record,
     if it has one, then ships as package data)."""
-    state = work_tree_state(ROOT)
     if state is not None:
         commit, dirty = state
         (package / RECORD).write_text(json.dumps({"git_commit": commit, "git_dirty": dirty}) + "\n")
@@ -43,13 +42,15 @@ class BuildPyWithCommit(build_py):
         """Build the packages, then write the record (not for an editable install)."""
         super().run()
         if not self.editable_mode:
-            write_record(Path(self.build_lib) / "wavelander")
+            write_record(Path(self.build_lib) / "wavelander", work_tree_state(ROOT))
 
 
 class SdistWithCommit(sdist):
     """setuptools' sdist, with the commit record in the release tree's package."""
 
     def make_release_tree(self, base_dir: str, files: list[str]) -> None:
-        """Lay out the sdist's files, then write the record among them."""
+        """Lay out the sdist's files, then write the record among them (the state read first: the release tree is
+        laid out inside the checkout, where it would count as an uncommitted change)."""
+        state = work_tree_state(ROOT)
         super().make_release_tree(base_dir, files)
-        write_record(Path(base_dir) / "wavelander")
+        write_record(Path(base_dir) / "wavelander", state)
