@@ -193,3 +193,29 @@ def test_vector_observation_wrappers_run_on_the_sync_vectorization_and_refuse_th
     for _ in range(300):
         obs, *_ = envs.step(np.full((2, 1), -0.3, dtype=np.float32))
     assert obs.shape == (2, 4) and np.isfinite(obs).all()
+
+
+def test_vec_monitor_over_the_sb3_vec_env_reports_episode_returns() -> None:
+    from stable_baselines3.common.vec_env import VecMonitor
+
+    env = VecMonitor(wavelander.gym.make_sb3_vec_env(16, seed=2))
+    env.reset()
+    for _ in range(300):
+        _, _, dones, infos = env.step(np.full((16, 1), -0.45, dtype=np.float32))
+        if dones.any():
+            episode = infos[int(np.flatnonzero(dones)[0])]["episode"]
+            assert episode["l"] > 0 and np.isfinite(episode["r"])
+            return
+    pytest.fail("no episode ended")
+
+
+def test_a_sac_actor_acts_in_minus_one_to_one_and_sb3_scales_it_by_the_action_clip() -> None:
+    """What the README tells a SAC/TD3 user: the actor's output times 0.45 is the command in m/s."""
+    from stable_baselines3 import SAC
+
+    model = SAC("MlpPolicy", wavelander.gym.make_sb3_vec_env(2, seed=0), learning_starts=0, device="cpu", seed=0)
+    obs = np.array([[1.0, -0.2, 0.1, 0.0], [0.3, 0.1, 0.05, 0.2]], dtype=np.float32)
+    with torch.no_grad():
+        squashed = model.actor(torch.as_tensor(obs), deterministic=True).numpy()
+    command, _ = model.predict(obs, deterministic=True)
+    assert np.all(np.abs(squashed) <= 1.0) and np.allclose(command, 0.45 * squashed, atol=1e-6)
