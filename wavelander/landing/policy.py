@@ -107,6 +107,15 @@ def is_training_checkpoint(path: Path) -> bool:
     return any(n.endswith("/data.pkl") for n in names) and not any("/code/" in n for n in names)
 
 
+def is_torchscript_archive(path: Path) -> bool:
+    """A file torch.jit.save wrote: a zip archive holding code/."""
+    try:
+        with zipfile.ZipFile(path) as archive:
+            return any("/code/" in n for n in archive.namelist())
+    except (OSError, zipfile.BadZipFile):
+        return False
+
+
 def find_policy(path: str | None, output_dir: str, backend: str = "torchscript") -> Path:
     """The policy file that `choose_policy` picks."""
     return choose_policy(path, output_dir, backend).path
@@ -323,6 +332,11 @@ def load_policy(
     if file.suffix == ".onnx":
         backend = "onnx"
         meta = {**BARE_ONNX_META, **_read_meta(meta_file, ())} if meta_file.is_file() else dict(BARE_ONNX_META)
+    elif backend == "torchscript" and not is_torchscript_archive(file):
+        raise CheckpointError(
+            f"{file} is not a TorchScript policy (a torch.jit.save archive with forward(obs [B, 4], hidden))",
+            fix="pass an exported policy.pt (wavelander export <run>), a training run folder, or a policy .onnx",
+        )
     elif not meta_file.is_file():
         raise CheckpointError(f"{meta_file} is missing", fix="re-export the policy (wavelander export)")
     else:
@@ -343,17 +357,7 @@ def load_policy(
         ) from None
     module.eval()
     policy = ExportedPolicy(module, meta, file)
-    policy.reset(1)
-    try:
-        action = policy.act(np.zeros((1, OBSERVATION_SIZE)))
-    except Exception as error:  # a module with another signature fails inside TorchScript with RuntimeError
-        first = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
-        raise CheckpointError(
-            f"{file} does not accept a [B, {OBSERVATION_SIZE}] observation and its hidden state ({first[:120]})",
-            fix="export a policy with forward(obs [B, 4], hidden [L, B, H])",
-        ) from None
-    if action.shape != (1,):
-        raise CheckpointError(f"{file} returns actions of shape {tuple(action.shape)}", fix="export a [B, 1] action")
+    check_action_shape(policy)
     probe_finite(policy)
     if control_dt is not None and abs(policy.control_dt - control_dt) > 1e-9:
         raise CheckpointError(
@@ -361,6 +365,34 @@ def load_policy(
             fix=f"set control_dt={policy.control_dt}",
         )
     return policy
+
+
+def check_action_shape(policy: ExportedPolicy) -> None:
+    """One call on a block of zero observations must return actions [B, 1]: act() flies column 0 of whatever comes
+    back, so a [B, 2] output would fly silently, and a [B] one fail with a message about something else."""
+    rows = policy.chunk
+    hidden = torch.zeros(policy.hidden_shape[0], rows, policy.hidden_shape[1])
+    onnx = isinstance(policy.module, OnnxModule)
+    try:
+        with torch.no_grad():
+            action, _ = policy.module(torch.zeros(rows, OBSERVATION_SIZE), hidden)
+        shape = tuple(action.shape)
+    except Exception as error:  # a module with another signature fails inside TorchScript with RuntimeError
+        first = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
+        accepts = f"an '{OBS_INPUT}' [B, {OBSERVATION_SIZE}] input" if onnx else "obs [B, 4] and its hidden state"
+        raise CheckpointError(
+            f"{policy.path} does not accept {accepts} ({first[:120]})",
+            fix=f"export input '{OBS_INPUT}' [B, 4] and output '{ACTION_OUTPUT}' [B, 1]"
+            if onnx
+            else "export a policy with forward(obs [B, 4], hidden [L, B, H]) -> (action [B, 1], hidden)",
+        ) from None
+    if shape != (rows, 1):
+        named = "[" + ", ".join("B" if dim == rows else str(dim) for dim in shape) + "]"
+        output = f"output '{ACTION_OUTPUT}'" if onnx else "action"
+        raise CheckpointError(
+            f"{policy.path}: its {output} has shape {named}, expected [B, 1] (the vertical velocity in m/s)",
+            fix=f"export the {output} as [B, 1], one command per observation row",
+        )
 
 
 def probe_finite(policy: ExportedPolicy, steps: int = PROBE_STEPS) -> None:
