@@ -8,6 +8,7 @@ defaults:
   - recommended
   - override /curriculum: none
   - _self_
+init_from_required: true
 env:
   command_rate_max: 0.2
 ppo:

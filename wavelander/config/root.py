@@ -41,6 +41,9 @@ class RootConfig:
     """train: a checkpoint file (or a run folder or MLflow run id: its best.pt) whose actor and critic weights, the
     observation normaliser included, start this run; the optimiser, the iteration count and the curriculum start
     afresh (fine-tuning, e.g. under a new env.command_rate_max). Not together with resume."""
+    init_from_required: bool = False
+    """Set by the presets that fine-tune (experiment=smooth, experiment=finetune): train refuses to start without
+    init_from (or resume) rather than train from scratch under a fine-tuning schedule."""
     wave: WaveConfig = field(default_factory=WaveConfig)
     """Pad motion: the wave preset."""
     vehicle: VehicleConfig = field(default_factory=VehicleConfig)

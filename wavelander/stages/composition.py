@@ -71,8 +71,22 @@ def _checkpoints(stage: str, config: RootConfig) -> None:
         resolve_checkpoint(config.export.source, config, prefer_best=True)
 
 
+def _start(stage: str, config: RootConfig) -> None:
+    """The device exists here (run_context refuses it at the run's start otherwise), and a fine-tuning preset has
+    the weights it fine-tunes."""
+    from wavelander.runtime.run_context import resolve_device
+
+    resolve_device(config.device)
+    if stage == "train" and config.init_from_required and not (config.init_from or config.resume):
+        raise ConfigError(
+            "this experiment fine-tunes a trained run (init_from_required) but no init_from is given",
+            fix="add init_from=outputs/train/<run>/checkpoints/<checkpoint>.pt, or pick experiment=recommended",
+        )
+
+
 def preflight(stage: str, config: RootConfig) -> None:
-    """Raise ConfigError for a strategy, preset, replay record or checkpoint the stage would refuse later."""
+    """Raise ConfigError for a device, strategy, preset, replay record or checkpoint the stage would refuse later."""
+    _start(stage, config)
     _checkpoints(stage, config)
     if stage in EVALUATING:
         from wavelander.evaluation.strategies import check_strategies
