@@ -30,3 +30,8 @@ class TrackingError(WavelanderError):
     """The MLflow store could not be reached; results are on disk regardless."""
 
     exit_code = 3
+
+
+class ActionError(WavelanderError, ValueError):
+    """An action handed to the Gymnasium env that is not one finite vertical velocity per env (a ValueError too, as
+    Gymnasium clients expect of a bad action)."""

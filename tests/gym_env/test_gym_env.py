@@ -14,7 +14,7 @@ from gymnasium.vector import AutoresetMode
 
 import wavelander.gym
 from wavelander.config import compose
-from wavelander.errors import ConfigError
+from wavelander.errors import ActionError, ConfigError
 from wavelander.training.env import LandingEnv
 
 
@@ -219,3 +219,23 @@ def test_a_sac_actor_acts_in_minus_one_to_one_and_sb3_scales_it_by_the_action_cl
         squashed = model.actor(torch.as_tensor(obs), deterministic=True).numpy()
     command, _ = model.predict(obs, deterministic=True)
     assert np.all(np.abs(squashed) <= 1.0) and np.allclose(command, 0.45 * squashed, atol=1e-6)
+
+
+def test_a_wrong_action_shape_or_a_nan_action_is_a_one_line_error_not_nan_observations() -> None:
+    envs = gymnasium.make_vec(wavelander.gym.ENV_ID, num_envs=3)
+    envs.reset(seed=0)
+    with pytest.raises(ActionError) as shape:
+        envs.step(np.zeros((2, 1), dtype=np.float32))
+    assert shape.value.one_line().startswith("actions of shape (2, 1) for 3 envs, expected (3, 1); fix: pass one")
+    with pytest.raises(ValueError) as nan:
+        envs.step(np.array([[0.0], [np.nan], [0.0]], dtype=np.float32))
+    assert isinstance(nan.value, ActionError)
+    assert nan.value.one_line().startswith("action nan for env 1 is not finite; fix: check the policy's output")
+    env = gymnasium.make(wavelander.gym.ENV_ID).unwrapped
+    env.reset(seed=0)
+    with pytest.raises(ActionError, match=r"action of shape \(2,\), expected \(1,\)"):
+        env.step(np.zeros(2, dtype=np.float32))
+    with pytest.raises(ActionError, match="is not finite"):
+        env.step(np.array([np.inf], dtype=np.float32))
+    obs, *_ = env.step(np.array([-0.2], dtype=np.float32))  # still usable after a refused action
+    assert np.isfinite(obs).all()

@@ -9,6 +9,7 @@ import gymnasium
 import numpy as np
 
 from wavelander.config.root import RootConfig
+from wavelander.errors import ActionError
 from wavelander.gym.vector import LandingVectorEnv
 
 
@@ -39,8 +40,13 @@ class LandingGymEnv(gymnasium.Env):
         return obs[0], {"critic": info["critic"][0]}
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict]:
-        """One control step; action [1] in m/s."""
-        obs, reward, terminated, truncated, info = self.vector.step(np.asarray(action, dtype=np.float32).reshape(1, 1))
+        """One control step; action [1] in m/s (a wrong shape or a non-finite value is an ActionError)."""
+        value = np.asarray(action, dtype=np.float32)
+        if value.shape not in ((1,), ()):
+            raise ActionError(
+                f"action of shape {value.shape}, expected (1,)", fix="pass np.array([v], dtype=np.float32), v in m/s"
+            )
+        obs, reward, terminated, truncated, info = self.vector.step(value.reshape(1, 1))
         if terminated[0] or truncated[0]:
             final = info["final_info"]
             ended = {key: final[key][0] for key in ("critic", "touchdown", "success")}

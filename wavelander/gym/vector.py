@@ -25,7 +25,7 @@ from gymnasium.vector.utils import batch_space
 from tensordict import TensorDict
 
 from wavelander.config.root import RootConfig
-from wavelander.errors import ConfigError
+from wavelander.errors import ActionError, ConfigError
 from wavelander.gym.render import landing_frame
 from wavelander.gym.spaces import action_space, landing_config, observation_space
 from wavelander.training.env import LandingEnv
@@ -79,8 +79,21 @@ class LandingVectorEnv(VectorEnv):
         return self._numpy(obs["policy"]), {"critic": self._critic, "_critic": self._all()}
 
     def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
-        """One control step of every env; actions [N, 1] in m/s (clipped to the action space, as in training)."""
-        action = torch.as_tensor(np.asarray(actions, dtype=np.float32), device=self.device)
+        """One control step of every env; actions [N, 1] in m/s (clipped to the action space, as in training). A
+        wrong shape or a non-finite action is an ActionError: NaN would fly on as NaN observations until time-out."""
+        values = np.asarray(actions, dtype=np.float32)
+        if values.shape not in ((self.num_envs, 1), (self.num_envs,)):
+            raise ActionError(
+                f"actions of shape {values.shape} for {self.num_envs} envs, expected ({self.num_envs}, 1)",
+                fix="pass one vertical velocity (m/s) per env, e.g. envs.action_space.sample()",
+            )
+        if not np.isfinite(values).all():
+            row = int(np.flatnonzero(~np.isfinite(values.reshape(-1)))[0])
+            raise ActionError(
+                f"action {values.reshape(-1)[row]} for env {row} is not finite",
+                fix="check the policy's output for NaN or inf (its weights or its observation normaliser)",
+            )
+        action = torch.as_tensor(values, device=self.device)
         obs, reward, done, extras = self.landing.step(action.reshape(self.num_envs, 1))
         outcome = extras["outcome"]
         terminated = self._numpy(outcome["contact"])
