@@ -49,12 +49,12 @@ Rerun = Annotated[
         help="A run's config.yaml (or its folder): run again with that run's own overrides, the ones given here last.",
     ),
 ]
+POLICY_HELP = "Exported policy.pt or its folder, or any ONNX policy file (obs [B, 4] -> actions [B, 1]; default: {})."
 Policy = Annotated[
-    Path | None,
-    typer.Option(
-        help="Exported policy.pt or its folder, or any ONNX policy file (obs [B, 4] -> actions [B, 1]; default: the "
-        "newest export under output_dir, else the shipped one)."
-    ),
+    Path | None, typer.Option(help=POLICY_HELP.format("the newest export under output_dir, else shipped"))
+]
+ShippedPolicy = Annotated[
+    Path | None, typer.Option(help=POLICY_HELP.format("the shipped one, never an export not given"))
 ]
 
 
@@ -255,7 +255,7 @@ def tune(
 def reproduce(
     overrides: Overrides = None,
     seeds: Annotated[int | None, typer.Option(min=1, help="Paired seeds per cell (paper: 100).")] = None,
-    policy: Annotated[Path | None, typer.Option(help="Exported policy.pt (default: the shipped policy).")] = None,
+    policy: ShippedPolicy = None,
     extended: Annotated[
         bool, typer.Option("--extended", help="Every strategy, ship-like and out-of-band motion (eval=extended).")
     ] = False,
@@ -288,7 +288,7 @@ def waves(
 def fly(
     overrides: Overrides = None,
     connect: Annotated[str | None, typer.Option(help="MAVLink connection, e.g. udpin:127.0.0.1:14540.")] = None,
-    policy: Policy = None,
+    policy: ShippedPolicy = None,
     autopilot: Annotated[str | None, typer.Option(help="auto, ardupilot (GUIDED) or px4 (OFFBOARD).")] = None,
     arm: Annotated[bool | None, typer.Option("--arm/--no-arm", help="Arm the vehicle before taking over.")] = None,
     failsafe: Annotated[str | None, typer.Option(help="On stale data: climb (then hold) or hold.")] = None,
