@@ -14,6 +14,7 @@ from typing import Annotated, Any
 
 import typer
 from wavelander.cli.dry_run import print_config
+from wavelander.cli.given_once import check_given_once
 from wavelander.cli.rerun import interrupt_message, note_drift, rerun_folder
 from wavelander.cli.usage import OneLineErrors
 
@@ -106,6 +107,7 @@ def _compose(stage: str, overrides: list[str], rerun: Path | None = None):
 
 def _dispatch(stage: str, overrides: list[str], dry_run: bool, rerun: Path | None = None, **options: Any) -> None:
     def action() -> None:
+        check_given_once(overrides)
         config, full, choice = _compose(stage, overrides, rerun)
         if stage == "evaluate" and config.resume:
             from wavelander.stages.evaluate import resume_dir
