@@ -64,7 +64,7 @@ def unknown_key(key: str) -> ConfigError:
     """'key is not a config option', naming the nearest valid key when one is close (a typo)."""
     from wavelander.config.completion import dotted_keys
 
-    valid = [k.rstrip("=") for k in dotted_keys()]
+    valid = [*GROUPS, *(k.rstrip("=") for k in dotted_keys())]
     nearest = difflib.get_close_matches(key, valid, n=1, cutoff=0.75)
     fix = f"did you mean {nearest[0]}?" if nearest else "see the keys a plain --dry-run prints"
     return ConfigError(f"'{key}' is not a config option", fix=fix)
@@ -76,6 +76,9 @@ def _omegaconf_error(error: OmegaConfBaseException) -> ConfigError:
         return unknown_key(str(key))
     if isinstance(error, ValidationError):
         message = str(error).splitlines()[0]
+        if "is not a ListConfig" in message:
+            value = f"[{error.value}]" if getattr(error, "value", None) is not None else "[a,b]"
+            return ConfigError(f"{key} takes a list, not one value", fix=f"write {key}={value}")
         expected = re.search(r"converted to (\w+)", message)
         kind = expected.group(1).lower() if expected else "the declared type"
         return ConfigError(f"{key}: {message}", fix=f"give {key} a value of type {kind}")
