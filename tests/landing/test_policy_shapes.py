@@ -70,5 +70,5 @@ def test_a_pt_that_is_no_torchscript_policy_says_so_rather_than_asking_for_polic
     path = tmp_path / "weights.pt"
     write(path)
     line = one_line(path, tmp_path)
-    assert "is not a TorchScript policy (a torch.jit.save archive" in line and "policy.json" not in line
+    assert "is not a loadable TorchScript policy: no torch.jit.save archive" in line and "policy.json" not in line
     assert "fix: pass an exported policy.pt (wavelander export <run>)" in line

@@ -253,7 +253,7 @@ def load_policy(
         meta = {**BARE_ONNX_META, **_read_meta(meta_file, ())} if meta_file.is_file() else dict(BARE_ONNX_META)
     elif backend == "torchscript" and not is_torchscript_archive(file):
         raise CheckpointError(
-            f"{file} is not a TorchScript policy (a torch.jit.save archive with forward(obs [B, 4], hidden))",
+            f"{file} is not a loadable TorchScript policy: no torch.jit.save archive of forward(obs [B, 4], hidden)",
             fix="pass an exported policy.pt (wavelander export <run>), a training run folder, or a policy .onnx",
         )
     elif not meta_file.is_file():
