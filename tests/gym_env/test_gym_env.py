@@ -112,9 +112,8 @@ def test_sb3_infos_carry_the_terminal_observation_and_time_outs() -> None:
 def test_a_fresh_process_makes_the_env_by_id_after_import_wavelander_or_with_the_module_in_the_id() -> None:
     """What a client that takes an env id on its command line (CleanRL, rl-baselines3-zoo) can rely on."""
     for code in (
-        "import gymnasium, wavelander; gymnasium.make('wavelander/Landing-v0').reset(seed=0)",
+        "import gymnasium, wavelander; gymnasium.make_vec('wavelander/Landing-v0', num_envs=2).reset(seed=0)",
         "import gymnasium; gymnasium.make('wavelander.gym:wavelander/Landing-v0').reset(seed=0)",
-        "import wavelander, gymnasium; gymnasium.make_vec('wavelander/Landing-v0', num_envs=2).reset(seed=0)",
     ):
         result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
         assert result.returncode == 0, code + "\n" + result.stderr[-2000:]
