@@ -24,6 +24,7 @@ import torch
 from wavelander.errors import CheckpointError
 from wavelander.landing.command import limit_command
 from wavelander.landing.observation import OBSERVATION_NAMES, OBSERVATION_SIZE
+from wavelander.landing.onnx_policy import ACTION_OUTPUT, OBS_INPUT, OnnxModule
 from wavelander.policies import SHIPPED, shipped_policy
 
 CHUNK = 128
@@ -107,6 +108,15 @@ def is_training_checkpoint(path: Path) -> bool:
     return any(n.endswith("/data.pkl") for n in names) and not any("/code/" in n for n in names)
 
 
+def is_torchscript_archive(path: Path) -> bool:
+    """A file torch.jit.save wrote: a zip archive holding code/."""
+    try:
+        with zipfile.ZipFile(path) as archive:
+            return any("/code/" in n for n in archive.namelist())
+    except (OSError, zipfile.BadZipFile):
+        return False
+
+
 def find_policy(path: str | None, output_dir: str, backend: str = "torchscript") -> Path:
     """The policy file that `choose_policy` picks."""
     return choose_policy(path, output_dir, backend).path
@@ -115,88 +125,6 @@ def find_policy(path: str | None, output_dir: str, backend: str = "torchscript")
 BACKENDS = ("torchscript", "onnx")
 """How an exported policy runs: policy.pt through TorchScript, or policy.onnx through onnxruntime (no TorchScript
 needed on a companion computer)."""
-
-
-OBS_INPUT, ACTION_OUTPUT, STATE_INPUT, STATE_OUTPUT = "obs", "actions", "h_in", "h_out"
-"""The ONNX contract's names (training/export.py writes them; any other exporter can)."""
-
-
-class OnnxModule:
-    """An ONNX policy through onnxruntime, called like the TorchScript module: (obs [B, 4], hidden [1, B, S]) ->
-    (action [B, 1], hidden), its recurrent states (any shape with one batch axis) packed side by side in hidden."""
-
-    def __init__(self, path: Path) -> None:
-        try:
-            import onnxruntime
-        except ImportError:
-            raise CheckpointError(
-                "onnxruntime is not installed", fix="pip install 'wavelander[deploy]' (or pip install onnxruntime)"
-            ) from None
-        options = onnxruntime.SessionOptions()
-        options.intra_op_num_threads = 1  # no thread pool: evaluation forks its workers after loading the policy
-        options.inter_op_num_threads = 1
-        self.session = onnxruntime.InferenceSession(str(path), options, providers=["CPUExecutionProvider"])
-        inputs = {i.name: i for i in self.session.get_inputs()}
-        outputs = [o.name for o in self.session.get_outputs()]
-        if OBS_INPUT not in inputs or ACTION_OUTPUT not in outputs:
-            raise CheckpointError(
-                f"{path} has inputs {list(inputs)} and outputs {outputs}",
-                fix=f"export an input '{OBS_INPUT}' [B, 4] and an output '{ACTION_OUTPUT}' [B, 1]",
-            )
-        batch = inputs[OBS_INPUT].shape[0] if inputs[OBS_INPUT].shape else None
-        self.fixed_batch = batch if isinstance(batch, int) else None
-        """obs' batch size when the graph fixes it (rows then go through in blocks of it), else None."""
-        self.float_type = np.float64 if inputs[OBS_INPUT].type == "tensor(double)" else np.float32
-        self.states: list[tuple[str, str, int, tuple[int, ...]]] = []
-        """Recurrent pairs: input name, output name, batch axis, shape without the batch axis."""
-        for name, node in inputs.items():
-            if name == OBS_INPUT:
-                continue
-            partner = STATE_OUTPUT + name[len(STATE_INPUT) :]
-            if not name.startswith(STATE_INPUT) or partner not in outputs:
-                raise CheckpointError(
-                    f"{path}: input '{name}' is neither '{OBS_INPUT}' nor a recurrent state with output '{partner}'",
-                    fix=f"name recurrent states {STATE_INPUT}<suffix> -> {STATE_OUTPUT}<suffix>, or drop the input",
-                )
-            self.states.append((name, partner, *self._batch_axis(path, name, list(node.shape))))
-        self.state_size = sum(int(np.prod(rest)) for *_, rest in self.states)
-        """Per-row width of the packed hidden state (0 for a feed-forward policy)."""
-
-    def _batch_axis(self, path: Path, name: str, shape: list) -> tuple[int, tuple[int, ...]]:
-        """The state's batch axis (its symbolic dimension, or one of obs' fixed batch size) and its other dims."""
-        symbolic = [axis for axis, dim in enumerate(shape) if not isinstance(dim, int)]
-        sized = [axis for axis, dim in enumerate(shape) if dim == self.fixed_batch]
-        axes = symbolic if self.fixed_batch is None else sized
-        rest = [dim for axis, dim in enumerate(shape) if axes and axis != axes[0]]
-        if len(axes) < 1 or (self.fixed_batch is None and len(axes) > 1) or not all(isinstance(d, int) for d in rest):
-            raise CheckpointError(
-                f"{path}: recurrent state '{name}' has shape {shape}, not one batch axis and fixed other dimensions",
-                fix="export the state with a single batch dimension, e.g. [layers, B, hidden]",
-            )
-        return axes[0], tuple(int(d) for d in rest)
-
-    def __call__(self, obs: torch.Tensor, hidden: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """(raw action [B, 1], next hidden [1, B, S]) from onnxruntime, as the TorchScript module returns them."""
-        rows = obs.shape[0]
-        feeds = {OBS_INPUT: np.ascontiguousarray(obs.numpy(), dtype=self.float_type)}
-        packed = hidden.numpy()[0]
-        offset = 0
-        for name, _, axis, rest in self.states:
-            width = int(np.prod(rest))
-            block = packed[:, offset : offset + width].reshape(rows, *rest)
-            feeds[name] = np.ascontiguousarray(np.moveaxis(block, 0, axis), dtype=self.float_type)
-            offset += width
-        names = [ACTION_OUTPUT, *(partner for _, partner, _, _ in self.states)]
-        action, *states = self.session.run(names, feeds)
-        axes = [axis for _, _, axis, _ in self.states]
-        out = [np.moveaxis(state, axis, 0).reshape(rows, -1) for state, axis in zip(states, axes, strict=True)]
-        hidden_out = np.concatenate(out, axis=1) if out else np.zeros((rows, 0))
-        action = np.asarray(action, dtype=np.float32)
-        return torch.from_numpy(action), torch.from_numpy(hidden_out.astype(np.float32)[None])
-
-    def eval(self) -> OnnxModule:
-        """Nothing to switch: an ONNX graph has no training mode (the TorchScript module's interface)."""
-        return self
 
 
 class ExportedPolicy:
@@ -323,6 +251,11 @@ def load_policy(
     if file.suffix == ".onnx":
         backend = "onnx"
         meta = {**BARE_ONNX_META, **_read_meta(meta_file, ())} if meta_file.is_file() else dict(BARE_ONNX_META)
+    elif backend == "torchscript" and not is_torchscript_archive(file):
+        raise CheckpointError(
+            f"{file} is not a loadable TorchScript policy: no torch.jit.save archive of forward(obs [B, 4], hidden)",
+            fix="pass an exported policy.pt (wavelander export <run>), a training run folder, or a policy .onnx",
+        )
     elif not meta_file.is_file():
         raise CheckpointError(f"{meta_file} is missing", fix="re-export the policy (wavelander export)")
     else:
@@ -343,17 +276,7 @@ def load_policy(
         ) from None
     module.eval()
     policy = ExportedPolicy(module, meta, file)
-    policy.reset(1)
-    try:
-        action = policy.act(np.zeros((1, OBSERVATION_SIZE)))
-    except Exception as error:  # a module with another signature fails inside TorchScript with RuntimeError
-        first = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
-        raise CheckpointError(
-            f"{file} does not accept a [B, {OBSERVATION_SIZE}] observation and its hidden state ({first[:120]})",
-            fix="export a policy with forward(obs [B, 4], hidden [L, B, H])",
-        ) from None
-    if action.shape != (1,):
-        raise CheckpointError(f"{file} returns actions of shape {tuple(action.shape)}", fix="export a [B, 1] action")
+    check_action_shape(policy)
     probe_finite(policy)
     if control_dt is not None and abs(policy.control_dt - control_dt) > 1e-9:
         raise CheckpointError(
@@ -361,6 +284,34 @@ def load_policy(
             fix=f"set control_dt={policy.control_dt}",
         )
     return policy
+
+
+def check_action_shape(policy: ExportedPolicy) -> None:
+    """One call on a block of zero observations must return actions [B, 1]: act() flies column 0 of whatever comes
+    back, so a [B, 2] output would fly silently, and a [B] one fail with a message about something else."""
+    rows = policy.chunk
+    hidden = torch.zeros(policy.hidden_shape[0], rows, policy.hidden_shape[1])
+    onnx = isinstance(policy.module, OnnxModule)
+    try:
+        with torch.no_grad():
+            action, _ = policy.module(torch.zeros(rows, OBSERVATION_SIZE), hidden)
+        shape = tuple(action.shape)
+    except Exception as error:  # a module with another signature fails inside TorchScript with RuntimeError
+        first = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
+        accepts = f"an '{OBS_INPUT}' [B, {OBSERVATION_SIZE}] input" if onnx else "obs [B, 4] and its hidden state"
+        raise CheckpointError(
+            f"{policy.path} does not accept {accepts} ({first[:120]})",
+            fix=f"export input '{OBS_INPUT}' [B, 4] and output '{ACTION_OUTPUT}' [B, 1]"
+            if onnx
+            else "export a policy with forward(obs [B, 4], hidden [L, B, H]) -> (action [B, 1], hidden)",
+        ) from None
+    if shape != (rows, 1):
+        named = "[" + ", ".join("B" if dim == rows else str(dim) for dim in shape) + "]"
+        output = f"output '{ACTION_OUTPUT}'" if onnx else "action"
+        raise CheckpointError(
+            f"{policy.path}: its {output} has shape {named}, expected [B, 1] (the vertical velocity in m/s)",
+            fix=f"export the {output} as [B, 1], one command per observation row",
+        )
 
 
 def probe_finite(policy: ExportedPolicy, steps: int = PROBE_STEPS) -> None:
