@@ -77,7 +77,7 @@ def test_one_seed_lands_alike_through_eval_and_through_the_deploy_plant(tmp_path
 
 def test_the_deploy_node_follows_a_deck_that_makes_way_to_touchdown(tmp_path: Path) -> None:
     """sim-mavlink's and render's plant moves its pad as eval does; with the tag-estimated pad velocity fed
-    forward, the node aligns over a drifting deck and lands on it, as the evaluation's cascade does."""
+    forward (the default), the node aligns over a drifting deck and lands on it, as the evaluation's cascade does."""
     policy = save_policy(tmp_path / "exported", SlowingDescent())
     config = compose(
         [
@@ -85,7 +85,6 @@ def test_the_deploy_node_follows_a_deck_that_makes_way_to_touchdown(tmp_path: Pa
             "disturbance=drift_0.2",
             f"deploy.policy={policy}",
             "deploy.tag_period_s=0.02",
-            "deploy.pad_velocity_feedforward=1.0",
         ]
     )
     starts = initial_conditions(config, 1)

@@ -156,10 +156,11 @@ class DeployConfig:
     """Low-pass coefficient of the pad-state filter per tag measurement (1 = unfiltered)."""
     tag_period_s: float = bounded(1 / 30, gt=0.0)
     """Nominal tag measurement period, used to state the filter lag."""
-    pad_velocity_feedforward: float = bounded(0.0, ge=0.0, le=1.0)
+    pad_velocity_feedforward: float = bounded(1.0, ge=0.0, le=1.0)
     """Fraction of the pad's velocity, estimated from the tag (the vehicle's velocity plus the filtered rate of the
-    lateral error), added to the lateral setpoint: 1 for a deck that makes way, which the paper's pure SE(2) PID
-    (0) follows only with a lag."""
+    lateral error), added to the lateral setpoint, as the evaluation's cascade adds the true one
+    (vehicle.lateral_feedforward): a deck that makes way is followed without lag; 0: the paper's pure SE(2) PID,
+    which cannot keep up with a ship's deck."""
     warmup_measurements: int = bounded(3, ge=2)
     """Tag measurements needed after (re)acquisition before the policy may command descent."""
     gear_offset_m: list[float] | None = None
