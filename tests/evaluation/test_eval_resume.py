@@ -92,7 +92,8 @@ def test_resuming_with_another_plan_is_refused_and_leaves_the_folder_as_it_was(
     plan = _plan(tmp_path)
     folder, _ = _interrupted_run(tmp_path, plan, monkeypatch)
     before = {p.name: p.read_bytes() for p in folder.iterdir()}
-    result = CliRunner().invoke(app, ["eval", *plan, "eval.seeds=4", f"resume={folder}"])
+    other = small_grid(tmp_path, {"eval.seeds": 4})
+    result = CliRunner().invoke(app, ["eval", *other, f"resume={folder}"])
     assert result.exit_code == 2, result.output
     (line,) = result.stderr.strip().splitlines()
     assert line.startswith(f"error: resume={folder} was evaluated with another plan (eval.seeds: 3 there, 4 here)")
@@ -100,3 +101,22 @@ def test_resuming_with_another_plan_is_refused_and_leaves_the_folder_as_it_was(
     assert "Traceback" not in result.output
     assert {p.name: p.read_bytes() for p in folder.iterdir()} == before
     assert len(list((tmp_path / "evaluate").iterdir())) == 1
+
+
+def test_a_folder_an_older_wavelander_wrote_is_refused_in_one_line_naming_the_missing_column(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    plan = _plan(tmp_path)
+    folder, _ = _interrupted_run(tmp_path, plan, monkeypatch)
+    path = folder / "episodes.csv"
+    header, *lines = path.read_text().splitlines()
+    names = header.split(",")
+    dropped = names.index("touchdown_tangential_speed")
+    older = [",".join(v for k, v in enumerate(line.split(",")) if k != dropped) for line in [header, *lines]]
+    path.write_text("\n".join(older) + "\n")
+    before = path.read_bytes()
+    result = CliRunner().invoke(app, ["eval", *plan, f"resume={folder}"])
+    assert result.exit_code != 0
+    message = result.stderr.strip()
+    assert len(message.splitlines()) == 1 and "no column touchdown_tangential_speed" in message, message
+    assert path.read_bytes() == before

@@ -122,6 +122,12 @@ def finished_rows(
     lines: dict[tuple[str, str, str, int], int] = {}
     dropped = []
     for number, line in episodes.read_lines(path):
+        missing = [name for name in episodes.EPISODE_FIELDS if name not in line]
+        if missing:
+            raise ConfigError(
+                f"resume={folder}: episodes.csv has no column {', '.join(missing[:3])}: an older wavelander wrote it",
+                fix="drop resume= to start a new run (the folder is left as it is)",
+            )
         try:
             row = episodes.parse_row(line)
         except (KeyError, TypeError, ValueError):
