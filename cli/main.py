@@ -111,11 +111,23 @@ def _dispatch(stage: str, overrides: list[str], dry_run: bool, rerun: Path | Non
             from wavelander.stages.evaluate import resume_dir
 
             options["run_dir"] = resume_dir(config, full)
+        if stage == "train" and config.resume:
+            from wavelander.stages.train import resume_dir as train_resume_dir
+
+            options["run_dir"] = train_resume_dir(config)
         if choice is not None:
             typer.echo(choice.line(), err=True)
         if dry_run:
             print_config(config)
             return
+        if stage == "train" and options.get("run_dir") is not None:
+            from wavelander.stages.train import finished_before
+
+            done = finished_before(config, options["run_dir"])
+            if done is not None:
+                typer.echo(done, err=True)
+                typer.echo(f"run folder: {options['run_dir']}")
+                return
         from wavelander.runtime.registry import resolve, run_stage
 
         resolve(stage)

@@ -53,7 +53,8 @@ def interrupt_message(error: KeyboardInterrupt) -> str:
         "ablate": "re-run the same command: finished cells are skipped, interrupted training resumes",
         "tune": "re-run the same command: finished trials are kept, the interrupted one resumes",
     }.get(str(stage), "re-run the command")
-    return f"interrupted; everything finished so far is kept in {run_dir}; {how}"
+    detail = getattr(error, "detail", None)
+    return f"interrupted; everything finished so far is kept in {run_dir}; {how}" + (f" ({detail})" if detail else "")
 
 
 def note_drift(folder: Path, config, given: list[str]) -> None:

@@ -8,12 +8,12 @@ slew-rate limit on its command (landing/command.py), which act() then applies as
 Any ONNX policy flies too (`--policy x.onnx`, OnnxModule): input `obs` [B, 4], output `actions` [B, 1] in m/s, and
 optional recurrent pairs `h_in<suffix>` -> `h_out<suffix>` (zeros at episode start). policy.json is optional there:
 without it the task's defaults hold (action clip 0.45 m/s, control_dt 0.02 s, no slew-rate limit); one beside the
-file sets action_clip, control_dt and command_rate_max.
+file sets action_clip, control_dt and command_rate_max. Every field of policy.json is range-checked when it is
+read (landing/policy_meta.py).
 """
 
 from __future__ import annotations
 
-import json
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -23,7 +23,8 @@ import torch
 
 from wavelander.errors import CheckpointError
 from wavelander.landing.command import limit_command
-from wavelander.landing.observation import OBSERVATION_NAMES, OBSERVATION_SIZE
+from wavelander.landing.observation import OBSERVATION_SIZE
+from wavelander.landing.policy_meta import read_meta
 from wavelander.policies import SHIPPED, shipped_policy
 
 CHUNK = 128
@@ -275,41 +276,6 @@ BARE_ONNX_META = {"action_clip": 0.45, "control_dt": 0.02, "command_rate_max": N
 (EnvConfig.action_clip, RootConfig.control_dt), no slew-rate limit."""
 
 
-def _read_meta(meta_file: Path, required: tuple[str, ...]) -> dict:
-    """policy.json, checked: a JSON object with the required keys as numbers and a valid command_rate_max."""
-    try:
-        meta = json.loads(meta_file.read_text())
-    except (json.JSONDecodeError, UnicodeDecodeError) as error:
-        reason = error.msg if isinstance(error, json.JSONDecodeError) else error.reason
-        raise CheckpointError(f"{meta_file} is not valid JSON ({reason})", fix="re-export the policy") from None
-    if not isinstance(meta, dict):
-        raise CheckpointError(f"{meta_file} is not a JSON object", fix="re-export the policy")
-    missing = [k for k in required if k not in meta]
-    if missing:
-        raise CheckpointError(f"{meta_file} lacks {', '.join(missing)}", fix="re-export the policy")
-    for key in [k for k in (*required, "action_clip", "control_dt", "obs_size") if k in meta]:
-        try:
-            int(meta[key]) if key in ("rnn_num_layers", "rnn_hidden_dim", "obs_size") else float(meta[key])
-        except (TypeError, ValueError):
-            raise CheckpointError(
-                f"{meta_file}: {key}={meta[key]!r} is not a number", fix="re-export the policy"
-            ) from None
-    rate = meta.get("command_rate_max")
-    if rate is not None and (isinstance(rate, bool) or not isinstance(rate, (int, float)) or not rate > 0):
-        raise CheckpointError(
-            f"{meta_file}: command_rate_max={rate!r} is not a positive number or null", fix="re-export the policy"
-        )
-    if int(meta.get("obs_size", OBSERVATION_SIZE)) != OBSERVATION_SIZE or list(
-        meta.get("observation", OBSERVATION_NAMES)
-    ) != list(OBSERVATION_NAMES):
-        raise CheckpointError(
-            f"{meta_file} expects a {meta.get('obs_size')}-entry observation {meta.get('observation')}, "
-            f"evaluation gives {OBSERVATION_SIZE} {list(OBSERVATION_NAMES)}",
-            fix="export a policy trained on the [h, hdot, tilt, tilt_rate] observation",
-        )
-    return meta
-
-
 def load_policy(
     path: str | None, output_dir: str, backend: str = "torchscript", control_dt: float | None = None
 ) -> ExportedPolicy:
@@ -322,11 +288,11 @@ def load_policy(
     meta_file = file.with_name("policy.json")
     if file.suffix == ".onnx":
         backend = "onnx"
-        meta = {**BARE_ONNX_META, **_read_meta(meta_file, ())} if meta_file.is_file() else dict(BARE_ONNX_META)
+        meta = {**BARE_ONNX_META, **read_meta(meta_file, ())} if meta_file.is_file() else dict(BARE_ONNX_META)
     elif not meta_file.is_file():
         raise CheckpointError(f"{meta_file} is missing", fix="re-export the policy (wavelander export)")
     else:
-        meta = _read_meta(meta_file, ("action_clip", "control_dt", "rnn_num_layers", "rnn_hidden_dim", "obs_size"))
+        meta = read_meta(meta_file, ("action_clip", "control_dt", "rnn_num_layers", "rnn_hidden_dim", "obs_size"))
     if backend == "onnx":
         file = file.with_name("policy.onnx") if file.suffix != ".onnx" else file
         if not file.is_file():

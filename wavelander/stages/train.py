@@ -1,23 +1,61 @@
 """Stage `train`: rsl-rl PPO on the batched landing env (wavelander.training.trainer), then export the best
-checkpoint."""
+checkpoint. `resume=<run>` goes on in that run's folder and MLflow run from its latest checkpoint, as the
+uninterrupted run would (wavelander.training.resume); a run that finished resumes to itself."""
 
 from __future__ import annotations
 
+import json
 import time
+from pathlib import Path
 
 import torch
 
 from wavelander import atomic
 from wavelander.config.presets import wave_presets
+from wavelander.config.rerun import OVERRIDES_FILE
 from wavelander.config.root import RootConfig
 from wavelander.errors import ConfigError
 from wavelander.runtime.run_context import RunContext
 from wavelander.training import writer
-from wavelander.training.checkpoint import BEST, CHECKPOINT_DIR, load_checkpoint, resolve_checkpoint
+from wavelander.training.checkpoint import (
+    BEST,
+    CHECKPOINT_DIR,
+    load_checkpoint,
+    periodic_checkpoints,
+    periodic_iteration,
+    resolve_checkpoint,
+)
 from wavelander.training.export import export_checkpoint
 from wavelander.training.learning_curve import FIGURE, plot_learning_curve
 from wavelander.training.selection import SELECTION_FILE, select_on_bounds
 from wavelander.training.trainer import Trainer, bounds_at, bounds_of, progress_bar
+
+
+def resume_dir(config: RootConfig) -> Path | None:
+    """The run folder `resume=` goes on in: the training run folder of the checkpoint it names (None for a
+    checkpoint file outside one, which starts a new run from it)."""
+    checkpoint = resolve_checkpoint(str(config.resume), config, prefer_best=False)
+    folder = checkpoint.parent.parent
+    return folder if checkpoint.parent.name == CHECKPOINT_DIR and (folder / OVERRIDES_FILE).is_file() else None
+
+
+def finished_before(config: RootConfig, folder: Path) -> str | None:
+    """The line to print when `resume=folder` has nothing left to do (its run finished, trained every iteration
+    asked for and exported), else None."""
+    try:
+        status = json.loads((folder / "status.json").read_text()).get("status")
+    except (OSError, ValueError, AttributeError):
+        return None
+    policy = folder / "exported" / "policy.pt"
+    latest = periodic_checkpoints(folder)
+    if status != "FINISHED" or not policy.is_file() or not latest:
+        return None
+    if resolve_checkpoint(str(config.resume), config, prefer_best=False).resolve() != latest[-1].resolve():
+        return None  # an earlier checkpoint named on purpose: train on from it
+    trained = int(periodic_iteration(latest[-1]) or 0) + 1
+    if trained < config.ppo.max_iterations:
+        return None
+    return f"{folder} finished its {trained} iterations before: nothing to train or export (its policy: {policy})"
 
 
 def run(config: RootConfig, ctx: RunContext) -> None:
@@ -33,14 +71,18 @@ def run(config: RootConfig, ctx: RunContext) -> None:
     validation_waves = wave_presets(config.ppo.validation_waves)
     with writer.bound(ctx), progress_bar(ctx) as progress:
         trainer = Trainer(config, ctx, progress, validation_waves)
+        baseline = trainer.baseline()  # before a resume restores the generators: the runs' draws stay in step
         start = trainer.resume(config.resume) if config.resume else 0
         if config.init_from:
             trainer.start_from(config.init_from)
         progress.update(trainer.task, completed=start)
-        baseline = trainer.baseline()
         remaining = config.ppo.max_iterations - start
-        if remaining > 0:
-            trainer.runner.learn(remaining)
+        try:
+            if remaining > 0:
+                trainer.runner.learn(remaining)
+        except KeyboardInterrupt as error:
+            error.detail = trainer.redo_note()  # type: ignore[attr-defined]  # read by the CLI's interrupt message
+            raise
     best = ctx.run_dir / CHECKPOINT_DIR / BEST
     final = best if best.is_file() else resolve_checkpoint(str(ctx.run_dir), config, prefer_best=False)
     selection: dict[str, float] = {}

@@ -32,14 +32,15 @@ bootstrap or report them (wavelander.gym).
 Randomness: per-episode draws (wave parameters, initial state, delay, mass, damping) come from a NumPy generator,
 per-step draws (OU noise, observation noise) from a torch generator, both seeded from the env's seed, so a seeded
 env replays exactly. The gear half-span has a generator of its own, so that a gear range leaves every other draw
-as it was. On a CUDA device the state, the noise and the rewards stay on the device; the per-episode
-draws cross from the host once per step that resets envs, packed into one copy.
+as it was. state_dict() holds all three generators with the rest of the env's state, so that a resumed training
+run steps on as the uninterrupted one would. On a CUDA device the state, the noise and the rewards stay on the
+device; the per-episode draws cross from the host once per step that resets envs, packed into one copy.
 """
 
 from __future__ import annotations
 
-from dataclasses import asdict
-from typing import cast
+from dataclasses import asdict, replace
+from typing import Any, cast
 
 import numpy as np
 import torch
@@ -52,6 +53,27 @@ from wavelander.landing.command import limit_command
 from wavelander.landing.observation import OBSERVATION_SIZE, build_observation
 from wavelander.motion import multisine
 from wavelander.training.reward import TERMS, reward_terms
+
+_STATE = (
+    "episode_length_buf",
+    "z",
+    "v",
+    "tau",
+    "mass_scale",
+    "damping",
+    "gear_half_span",
+    "delay",
+    "commands",
+    "previous_command",
+    "heave_rate",
+    "previous_tilt",
+)
+"""Per-env state tensors (state_dict); the pads' parameters and state, the episode sums and the observations are
+stored beside them."""
+_WAVE_PARAMS = ("amplitude", "omega", "phase", "bound", "ou_sigma")
+"""Per-episode tensors of multisine.WaveParams (its scalars come from the config)."""
+_WAVE_STATE = ("t", "noise", "pose")
+"""The tensors of multisine.WaveState."""
 
 
 class LandingEnv(VecEnv):
@@ -263,6 +285,39 @@ class LandingEnv(VecEnv):
             block = rows[:, offset : offset + width].reshape(n, *target.shape[1:])
             target[ids] = block.to(target.dtype)
             offset += width
+
+    def state_dict(self) -> dict[str, Any]:
+        """Everything a resumed run needs to step on exactly as this env would: the per-env state, the pads, the
+        current observations and all three generators (plain values and tensors: weights_only loading)."""
+        return {
+            "tensors": {name: getattr(self, name) for name in _STATE},
+            "episode_sums": dict(self.episode_sums),
+            "wave_params": {name: getattr(self.wave_params, name) for name in _WAVE_PARAMS},
+            "wave_state": {name: getattr(self.wave_state, name) for name in _WAVE_STATE},
+            "observations": {group: self._obs[group] for group in ("policy", "critic")},
+            "tilt_scale": self.tilt_scale,
+            "rng": self.rng.bit_generator.state,
+            "gear_rng": self.gear_rng.bit_generator.state,
+            "generator": self.generator.get_state(),
+        }
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        """Restore a state_dict() of an env built with the same config and number of envs."""
+
+        def on_device(tensors: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+            return {name: value.to(self.device) for name, value in tensors.items()}
+
+        for name, value in on_device(state["tensors"]).items():
+            setattr(self, name, value)
+        self.episode_sums = on_device(state["episode_sums"])
+        params: dict[str, Any] = on_device(state["wave_params"])
+        self.wave_params = replace(self.wave_params, **params)
+        self.wave_state = multisine.WaveState(**on_device(state["wave_state"]))
+        self._obs = TensorDict(on_device(state["observations"]), batch_size=[self.num_envs], device=self.device)
+        self.tilt_scale = float(state["tilt_scale"])
+        self.rng.bit_generator.state = state["rng"]
+        self.gear_rng.bit_generator.state = state["gear_rng"]
+        self.generator.set_state(state["generator"].cpu())
 
     def set_tilt_scale(self, tilt_scale: float) -> None:
         """Curriculum hook: episodes that start from now on draw pad tilt bounds scaled by tilt_scale."""

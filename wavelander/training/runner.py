@@ -13,12 +13,13 @@ import statistics
 from collections.abc import Callable
 from typing import Any
 
-from rsl_rl.env import VecEnv
 from rsl_rl.runners import OnPolicyRunner
 from rsl_rl.utils.logger import Logger
 
 from wavelander.errors import CheckpointError
+from wavelander.training import resume
 from wavelander.training.checkpoint import load_checkpoint, save_atomic
+from wavelander.training.env import LandingEnv
 
 IterationHook = Callable[[dict[str, Any]], None]
 """Called after every iteration with its summary (iteration, total, reward, steps_per_s, times)."""
@@ -55,11 +56,14 @@ class IterationLogger(Logger):
 
 
 class WavelanderRunner(OnPolicyRunner):
-    """OnPolicyRunner whose checkpoints carry wavelander's training state (`state()`) and survive interruption."""
+    """OnPolicyRunner whose checkpoints carry wavelander's training state (`state()`) and what a resume needs to
+    go on as if uninterrupted (wavelander.training.resume), and survive interruption."""
+
+    env: LandingEnv
 
     def __init__(
         self,
-        env: VecEnv,
+        env: LandingEnv,
         train_cfg: dict,
         log_dir: str,
         device: str,
@@ -80,19 +84,24 @@ class WavelanderRunner(OnPolicyRunner):
             device=self.device,
         )
         self.logger.git_status_repos = []
+        self.continued = False
+        """Whether the last full load restored a continuation state (a checkpoint from before it has none)."""
 
     def save(self, path: str, infos: dict | None = None) -> None:
-        """Atomic checkpoint: rsl-rl's model and optimiser state, the iteration, and the training state."""
+        """Atomic checkpoint: rsl-rl's model and optimiser state, the iteration, the training state and the
+        continuation state."""
         payload = self.alg.save()
         payload["iter"] = self.current_learning_iteration
         payload["infos"] = {**self.state(), **(infos or {})}
+        payload[resume.CONTINUATION] = resume.capture(self)
         save_atomic(payload, path)
         self.logger.save_model(path, self.current_learning_iteration)
 
     def load(
         self, path: str, load_cfg: dict | None = None, strict: bool = True, map_location: str | None = None
     ) -> dict:
-        """Restore models, normalisers, optimiser and iteration from a checkpoint loaded with weights_only=True."""
+        """Restore models, normalisers, optimiser and iteration from a checkpoint loaded with weights_only=True;
+        a full load (no load_cfg) restores the continuation state too, where the checkpoint has one."""
         payload = load_checkpoint(path, map_location=map_location or self.device)
         try:
             self.alg.load(payload, load_cfg, strict)
@@ -102,4 +111,7 @@ class WavelanderRunner(OnPolicyRunner):
                 fix="resume with the ppo network settings (preset and hidden sizes) the run was trained with",
             ) from None
         self.current_learning_iteration = int(payload["iter"])
+        self.continued = load_cfg is None and resume.CONTINUATION in payload
+        if self.continued:
+            resume.restore(self, payload[resume.CONTINUATION])
         return payload["infos"]

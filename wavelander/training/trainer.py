@@ -24,10 +24,17 @@ from wavelander.config.root import RootConfig
 from wavelander.config.wave import WaveConfig
 from wavelander.runtime.progress_lines import plain
 from wavelander.runtime.run_context import RunContext
-from wavelander.training.checkpoint import BEST, CHECKPOINT_DIR, resolve_checkpoint
+from wavelander.training.checkpoint import (
+    BEST,
+    CHECKPOINT_DIR,
+    periodic_checkpoints,
+    periodic_iteration,
+    resolve_checkpoint,
+)
 from wavelander.training.curriculum import TiltCurriculum
 from wavelander.training.env import LandingEnv
 from wavelander.training.export import InferencePolicy, actor_kwargs, architecture
+from wavelander.training.resume import HISTORY_FILE, kept_history
 from wavelander.training.runner import WavelanderRunner
 from wavelander.training.validation import (
     constant_descent,
@@ -90,6 +97,7 @@ class Trainer:
         self.bounds = validation_bounds(config, validation_waves)
         self.baselines: dict[str, float] = {}
         self.started = time.monotonic()
+        self.completed = 0
         self.env = LandingEnv(
             config, config.ppo.num_envs, ctx.device, seed=config.seed, tilt_scale=self.curriculum.scale
         )
@@ -114,21 +122,43 @@ class Trainer:
         }
 
     def resume(self, source: str) -> int:
-        """Restore from the latest checkpoint of a run; returns the first iteration still to do."""
+        """Restore from the latest checkpoint of a run, with its validation rounds up to that checkpoint and the
+        wall time they took; returns the first iteration still to do."""
         checkpoint = resolve_checkpoint(source, self.config, prefer_best=False)
         infos = self.runner.load(str(checkpoint))
         self.curriculum.load_state_dict(infos["curriculum"])
         self.env.set_tilt_scale(self.curriculum.scale)
         self.best_success = float(infos["best_success"])
         self.best_iteration = int(infos["best_iteration"])
+        success = infos.get("validation_success")
+        self.last_validation = None if success is None else {"success": float(success)}
+        done = self.runner.current_learning_iteration
+        self.history = kept_history(checkpoint.parent.parent, done)
+        if self.history:
+            self.started -= float(self.history[-1]["wall_time_s"])
         best = checkpoint.parent / BEST
         if best.is_file() and best.resolve() != (self.checkpoint_dir / BEST).resolve():
             self.checkpoint_dir.mkdir(parents=True, exist_ok=True)
             shutil.copy2(best, self.checkpoint_dir / BEST)
         self.ctx.set_tags({"resumed_from": str(checkpoint.resolve())})
-        start = self.runner.current_learning_iteration + 1
-        self.runner.current_learning_iteration = start
-        return start
+        if not self.runner.continued:
+            self.ctx.console.print(
+                f"[bold yellow]{checkpoint} holds no generator or env state[/] (an older wavelander wrote it): the "
+                "resumed run goes on from its weights, optimiser and curriculum, but not as the uninterrupted run would"
+            )
+        self.completed = done + 1
+        self.runner.current_learning_iteration = done + 1
+        return done + 1
+
+    def redo_note(self) -> str:
+        """What a resume of this run does again: the iterations finished after its latest checkpoint."""
+        latest = periodic_checkpoints(self.ctx.run_dir)
+        if not latest:
+            return f"no checkpoint was written yet: a resume starts again at iteration 1 ({self.completed} done)"
+        redo = self.completed - (int(periodic_iteration(latest[-1]) or 0) + 1)
+        if redo <= 0:
+            return f"a resume goes on after {latest[-1].name}, the last iteration trained"
+        return f"a resume goes on from {latest[-1].name}, training the {redo} iteration(s) done after it again"
 
     def start_from(self, source: str) -> None:
         """Start from another run's actor and critic weights (normaliser included); the optimiser, the iteration
@@ -151,7 +181,7 @@ class Trainer:
             self.runner.save(str(self.checkpoint_dir / BEST))
         entry = {"iteration": iteration, "wall_time_s": time.monotonic() - self.started, **metrics, **self.baselines}
         self.history.append(entry)
-        atomic.write_json(self.ctx.run_dir / "validation.json", self.history)
+        atomic.write_json(self.ctx.run_dir / HISTORY_FILE, self.history)
         with atomic.atomic_open(self.ctx.run_dir / "validation.csv", newline="") as handle:
             table = csv.DictWriter(handle, fieldnames=list(self.history[0]), lineterminator="\n")
             table.writeheader()
@@ -171,6 +201,7 @@ class Trainer:
         val = "-" if self.last_validation is None else f"{self.last_validation['success']:.2f}"
         reward = "-" if math.isnan(summary["reward"]) else f"{summary['reward']:.1f}"
         sps = int(summary["steps_per_s"])
+        self.completed = it + 1
         self.progress.update(self.task, completed=it + 1, reward=reward, val=val, sps=sps)
         if plain(self.ctx.console):
             rounds = f", validation success {val}" if due else ""

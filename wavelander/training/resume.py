@@ -1,0 +1,96 @@
+"""Resuming an interrupted training run as if it had never stopped.
+
+rsl-rl's checkpoint holds the weights, normalisers, optimiser and iteration, and wavelander's training state the
+curriculum and the best validation; the next iteration also reads state no checkpoint held, so a resume from those
+alone trained on other draws than the uninterrupted run. The CONTINUATION entry of every checkpoint adds it: the
+global generators (torch's samples the actions and shuffles the mini-batches), the env's state and its generators
+(its episodes are mid-flight when an iteration ends), the actor's and critic's GRU states, and the logger's episode
+buffers (the mean reward it reports). With it, an interrupted-then-resumed run writes the same checkpoints,
+validation rows and export as an uninterrupted one. The validation rows up to the checkpoint are kept
+(`kept_history`); those after it are flown again with the iterations they belong to.
+"""
+
+from __future__ import annotations
+
+import json
+import random
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import torch
+
+if TYPE_CHECKING:
+    from wavelander.training.runner import WavelanderRunner
+
+CONTINUATION = "continuation"
+"""Key of a checkpoint's continuation state (absent in checkpoints written before it existed)."""
+HISTORY_FILE = "validation.json"
+"""A training run's validation rounds, one entry per round (validation.csv is the same table, rounded)."""
+
+
+def generator_states() -> dict[str, Any]:
+    """The process-wide generators: torch's (and CUDA's once initialised), NumPy's legacy one and Python's."""
+    numpy_state = np.random.get_state(legacy=False)
+    numpy_state["state"]["key"] = numpy_state["state"]["key"].tolist()  # plain ints: weights_only loading
+    states: dict[str, Any] = {"torch": torch.get_rng_state(), "numpy": numpy_state, "python": random.getstate()}
+    if torch.cuda.is_available() and torch.cuda.is_initialized():
+        states["cuda"] = torch.cuda.get_rng_state_all()
+    return states
+
+
+def restore_generators(states: dict[str, Any]) -> None:
+    """Put back what generator_states() returned."""
+    torch.set_rng_state(states["torch"].cpu())
+    numpy_state = dict(states["numpy"])
+    numpy_state["state"] = {**numpy_state["state"], "key": np.asarray(numpy_state["state"]["key"], dtype=np.uint32)}
+    np.random.set_state(numpy_state)
+    kind, internal, gauss = states["python"]
+    random.setstate((kind, tuple(internal), gauss))
+    if "cuda" in states and torch.cuda.is_available():
+        torch.cuda.set_rng_state_all([state.cpu() for state in states["cuda"]])
+
+
+def capture(runner: WavelanderRunner) -> dict[str, Any]:
+    """The continuation state of a runner between two iterations."""
+    logger = runner.logger
+    return {
+        "generators": generator_states(),
+        "env": runner.env.state_dict(),
+        "hidden": {"actor": runner.alg.actor.get_hidden_state(), "critic": runner.alg.critic.get_hidden_state()},
+        "logger": {
+            "rewards": list(logger.rewbuffer),
+            "lengths": list(logger.lenbuffer),
+            "reward_sum": logger.cur_reward_sum,
+            "episode_length": logger.cur_episode_length,
+            "timesteps": logger.tot_timesteps,
+        },
+    }
+
+
+def restore(runner: WavelanderRunner, state: dict[str, Any]) -> None:
+    """Put a captured continuation state back into a runner built with the same config."""
+    runner.env.load_state_dict(state["env"])
+    runner.alg.actor.reset(hidden_state=state["hidden"]["actor"])
+    runner.alg.critic.reset(hidden_state=state["hidden"]["critic"])
+    logger, saved = runner.logger, state["logger"]
+    logger.rewbuffer.clear()
+    logger.rewbuffer.extend(saved["rewards"])
+    logger.lenbuffer.clear()
+    logger.lenbuffer.extend(saved["lengths"])
+    logger.cur_reward_sum = saved["reward_sum"].to(runner.device)
+    logger.cur_episode_length = saved["episode_length"].to(runner.device)
+    logger.tot_timesteps = int(saved["timesteps"])
+    restore_generators(state["generators"])
+
+
+def kept_history(run_dir: Path, iteration: int) -> list[dict[str, float]]:
+    """The validation rounds run_dir recorded up to `iteration` (the checkpoint a resume starts from); none when
+    the file is missing or unreadable (the rounds after that are recorded again as they are flown)."""
+    try:
+        rows = json.loads((run_dir / HISTORY_FILE).read_text())
+    except (OSError, ValueError):
+        return []
+    if not isinstance(rows, list):
+        return []
+    return [row for row in rows if isinstance(row, dict) and int(row.get("iteration", iteration + 1)) <= iteration]
