@@ -7,12 +7,15 @@ import sys
 
 
 def print_config(config) -> None:
-    """Highlighted YAML on a terminal; plain YAML, every line whole, into a pipe or a file."""
+    """Highlighted YAML on a terminal; plain YAML, every line whole, into a pipe or a file; tracking.uri without
+    its credentials, as the run records it."""
     from omegaconf import OmegaConf
     from rich.console import Console
     from rich.syntax import Syntax
 
-    text = OmegaConf.to_yaml(OmegaConf.structured(config))
+    from wavelander.runtime.redact import redact_config
+
+    text = OmegaConf.to_yaml(OmegaConf.structured(redact_config(config)))
     console = Console()
     if console.is_terminal:
         console.print(Syntax(text, "yaml"))

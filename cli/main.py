@@ -14,7 +14,7 @@ from typing import Annotated, Any
 
 import typer
 from wavelander.cli.dry_run import print_config
-from wavelander.cli.rerun import interrupt_message, note_drift, rerun_folder
+from wavelander.cli.rerun import interrupt_message, note_drift, rerun_folder, restored_overrides, resumed_folder
 from wavelander.cli.usage import OneLineErrors
 
 from wavelander import __version__
@@ -85,7 +85,6 @@ def _guarded(action: Callable[[], None]) -> None:
 
 def _compose(stage: str, overrides: list[str], rerun: Path | None = None):
     from wavelander.config import compose
-    from wavelander.config.rerun import recorded_overrides
     from wavelander.runtime.registry import prefer_offscreen_gl
     from wavelander.stages.composition import preflight, stage_overrides
     from wavelander.stages.flown_policy import resolve_policy
@@ -94,7 +93,7 @@ def _compose(stage: str, overrides: list[str], rerun: Path | None = None):
     folder = rerun_folder(stage, overrides, rerun)
     given = overrides
     if folder is not None:
-        overrides = recorded_overrides(folder, overrides, drop=("resume",) if rerun else ("resume", "init_from"))
+        overrides = restored_overrides(folder, overrides, rerun is not None)
     full = stage_overrides(stage, overrides)
     config = compose(full)
     if folder is not None:
@@ -107,27 +106,18 @@ def _compose(stage: str, overrides: list[str], rerun: Path | None = None):
 def _dispatch(stage: str, overrides: list[str], dry_run: bool, rerun: Path | None = None, **options: Any) -> None:
     def action() -> None:
         config, full, choice = _compose(stage, overrides, rerun)
-        if stage == "evaluate" and config.resume:
-            from wavelander.stages.evaluate import resume_dir
-
-            options["run_dir"] = resume_dir(config, full)
-        if stage == "train" and config.resume:
-            from wavelander.stages.train import resume_dir as train_resume_dir
-
-            options["run_dir"] = train_resume_dir(config)
+        folder, done = resumed_folder(stage, config, full)
+        if folder is not None:
+            options["run_dir"] = folder
         if choice is not None:
             typer.echo(choice.line(), err=True)
         if dry_run:
             print_config(config)
             return
-        if stage == "train" and options.get("run_dir") is not None:
-            from wavelander.stages.train import finished_before
-
-            done = finished_before(config, options["run_dir"])
-            if done is not None:
-                typer.echo(done, err=True)
-                typer.echo(f"run folder: {options['run_dir']}")
-                return
+        if done is not None:
+            typer.echo(done, err=True)
+            typer.echo(f"run folder: {folder}")
+            return
         from wavelander.runtime.registry import resolve, run_stage
 
         resolve(stage)
@@ -382,17 +372,18 @@ def ui(
     def action() -> None:
         import os
 
+        from wavelander.runtime.redact import redact
         from wavelander.runtime.tracking import resolve_uri
-        from wavelander.runtime.ui_server import check_port, serve, ui_command
+        from wavelander.runtime.ui_server import STORE_VARIABLE, check_port, serve, ui_command, ui_environment
 
         config, _, _ = _compose("ui", overrides or [])
         uri = resolve_uri(config.tracking, config.output_dir)
-        typer.echo(f"MLflow UI for {uri} on http://127.0.0.1:{port}")
+        typer.echo(f"MLflow UI for {redact(uri)} on http://127.0.0.1:{port}")
         if dry_run:
-            typer.echo(shlex.join(ui_command(uri, port)))
+            typer.echo(f"{STORE_VARIABLE}={shlex.quote(redact(uri))} {shlex.join(ui_command(port))}")
             return
         check_port(port)
-        raise typer.Exit(serve(ui_command(uri, port), {"MLFLOW_SERVER_ENABLE_JOB_EXECUTION": "false", **os.environ}))
+        raise typer.Exit(serve(ui_command(port), ui_environment(uri, os.environ)))
 
     _guarded(action)
 

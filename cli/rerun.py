@@ -1,12 +1,19 @@
-"""Which run folder a command restores its config from (`resume=<run>`, `--config <run>/config.yaml`), the
-policy file an eval run flew, read back from its config.yaml, and how an interrupted run goes on."""
+"""Which run folder a command restores its config from (`resume=<run>`, `--config <run>/config.yaml`) and which
+one a resume writes into, the policy file an eval run flew, read back from its config.yaml, the store a restored
+run logs to, and how an interrupted run goes on."""
 
 from __future__ import annotations
 
+import os
 import shlex
 from pathlib import Path
 
 import typer
+
+TRACKING_URI = "tracking.uri"
+"""The key of the store a run logged to; its credentials are never recorded (wavelander/runtime/redact.py)."""
+CREDENTIAL_VARIABLES = ("MLFLOW_TRACKING_USERNAME", "MLFLOW_TRACKING_PASSWORD", "MLFLOW_TRACKING_TOKEN")
+"""Environment variables MLflow authenticates an HTTP store with."""
 
 
 def _unquoted(value: str) -> str:
@@ -68,3 +75,75 @@ def note_drift(folder: Path, config, given: list[str]) -> None:
             f"(a preset or default changed since): {', '.join(changed[:5])}",
             err=True,
         )
+
+
+def resumed_folder(stage: str, config, overrides: list[str]) -> tuple[Path | None, str | None]:
+    """The run folder a resume= writes into (eval's and train's go on in their own; None: a new one), and the
+    line that says a resumed training run has nothing left to do (None: it has)."""
+    if not config.resume or stage not in ("evaluate", "train"):
+        return None, None
+    if stage == "evaluate":
+        from wavelander.stages.evaluate import resume_dir
+
+        return resume_dir(config, overrides), None
+    from wavelander.stages.train import finished_before
+    from wavelander.stages.train import resume_dir as train_resume_dir
+
+    folder = train_resume_dir(config)
+    return folder, None if folder is None else finished_before(config, folder)
+
+
+def restored_overrides(folder: Path, overrides: list[str], rerun: bool) -> list[str]:
+    """The overrides that give folder's run back (its recorded ones, then `overrides`; `--config` keeps its
+    init_from, a resume does not), with its store restored (restore_store)."""
+    from wavelander.config.rerun import recorded_overrides
+
+    recorded = recorded_overrides(folder, overrides, drop=("resume",) if rerun else ("resume", "init_from"))
+    return restore_store(recorded, overrides)
+
+
+def _key(override: str) -> str:
+    return override.lstrip("+~").split("=", 1)[0]
+
+
+def _hidden_store(override: str) -> str | None:
+    """The URI of a recorded tracking.uri override whose credentials were cut, unquoted and unescaped (None for
+    any other override)."""
+    from wavelander.runtime.redact import HIDDEN
+
+    if _key(override) != TRACKING_URI:
+        return None
+    value = _unquoted(override.split("=", 1)[1].strip()).replace("\\", "")
+    return value if f"://{HIDDEN}@" in value else None
+
+
+def restore_store(overrides: list[str], given: list[str]) -> list[str]:
+    """A restored run's overrides with a recorded tracking.uri that lost its credentials replaced, saying so on
+    stderr: by MLFLOW_TRACKING_URI where it names the same store (with the credentials it holds; the run's files
+    record it without them again), else by the URI without user info, which MLflow authenticates with
+    MLFLOW_TRACKING_USERNAME and MLFLOW_TRACKING_PASSWORD (or MLFLOW_TRACKING_TOKEN) from the environment. A
+    tracking.uri given again wins."""
+    from wavelander.config.compose import quote_value
+    from wavelander.runtime.redact import strip_userinfo
+
+    if any(_key(o) == TRACKING_URI for o in given):
+        return overrides
+    restored = []
+    for override in overrides:
+        recorded = _hidden_store(override)
+        if recorded is None:
+            restored.append(override)
+            continue
+        bare = strip_userinfo(recorded)
+        environment = os.environ.get("MLFLOW_TRACKING_URI", "")
+        note = f"note: the run's tracking.uri was recorded without its credentials ({recorded}): "
+        if environment and strip_userinfo(environment) == bare:
+            typer.echo(note + "logging there with the credentials of MLFLOW_TRACKING_URI", err=True)
+            restored.append(f"{TRACKING_URI}={quote_value(environment)}")  # recorded without them again
+            continue
+        found = [name for name in CREDENTIAL_VARIABLES if os.environ.get(name)]
+        how = f"with {' and '.join(found)} from the environment" if found else "with no credentials (set "
+        how += "" if found else f"MLFLOW_TRACKING_URI to the store with them, or {', '.join(CREDENTIAL_VARIABLES)})"
+        typer.echo(note + f"logging to {bare} {how}", err=True)
+        restored.append(f"{TRACKING_URI}={quote_value(bare)}")
+    return restored

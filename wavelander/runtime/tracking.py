@@ -21,7 +21,7 @@ from typing import Any
 from wavelander import atomic
 from wavelander.config.tracking import TrackingConfig
 from wavelander.errors import TrackingError
-from wavelander.runtime.redact import redact
+from wavelander.runtime.redact import has_userinfo, redact, strip_userinfo
 
 PARAM_VALUE_LIMIT = 6000
 """MLflow's limit on the length of a parameter value."""
@@ -84,7 +84,8 @@ def recorded_run(run_dir: Path, uri: str) -> str | None:
         recorded = json.loads((run_dir / RUN_FILE).read_text())
     except (OSError, ValueError):
         return None
-    return recorded.get("run_id") if recorded.get("uri") == redact(uri) else None
+    same = strip_userinfo(str(recorded.get("uri"))) == strip_userinfo(uri)  # with or without its credentials
+    return recorded.get("run_id") if same else None
 
 
 def failure(tracker: Tracker, run_dir: Path) -> TrackingError:
@@ -149,6 +150,8 @@ class Tracker:
         """Open the run (creating the experiment on first use), or reopen run `reopen` where the store still has
         it (a resumed run folder goes on in its own MLflow run); an unreachable store is retried later."""
         _fail_fast()
+        if has_userinfo(self.uri):  # MLflow's own "View run at" line would print the URI with its credentials
+            os.environ["MLFLOW_SUPPRESS_PRINTING_URL_TO_STDOUT"] = "true"
         self._reopen = reopen
         all_tags = dict(tags)
         if parent_run_id:

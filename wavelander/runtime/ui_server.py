@@ -17,6 +17,8 @@ from wavelander.errors import ConfigError
 
 HOST = "127.0.0.1"
 """The UI listens on loopback only."""
+STORE_VARIABLE = "MLFLOW_BACKEND_STORE_URI"
+"""The environment variable `mlflow ui` reads its store from (its --backend-store-uri would be in the argv)."""
 STOP_GRACE_S = 10.0
 """Seconds the server gets to stop after SIGTERM before its group is killed."""
 
@@ -33,9 +35,15 @@ def check_port(port: int) -> None:
             ) from None
 
 
-def ui_command(uri: str, port: int) -> list[str]:
-    """The MLflow UI command line: one worker, loopback only."""
-    return [sys.executable, "-m", "mlflow", "ui", "--backend-store-uri", uri, "--host", HOST, "--port", str(port)]
+def ui_command(port: int) -> list[str]:
+    """The MLflow UI command line: one worker, loopback only; the store comes through the environment
+    (ui_environment), so that no credential in its URI is readable in the process list."""
+    return [sys.executable, "-m", "mlflow", "ui", "--host", HOST, "--port", str(port)]
+
+
+def ui_environment(uri: str, environment: Mapping[str, str]) -> dict[str, str]:
+    """The server's environment: environment with the store's URI in STORE_VARIABLE and MLflow's job runner off."""
+    return {**environment, "MLFLOW_SERVER_ENABLE_JOB_EXECUTION": "false", STORE_VARIABLE: uri}
 
 
 def serve(command: list[str], environment: Mapping[str, str]) -> int:

@@ -15,13 +15,14 @@ from __future__ import annotations
 import json
 import random
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 import torch
+from rsl_rl.algorithms import PPO
+from rsl_rl.utils.logger import Logger
 
-if TYPE_CHECKING:
-    from wavelander.training.runner import WavelanderRunner
+from wavelander.training.env import LandingEnv
 
 CONTINUATION = "continuation"
 """Key of a checkpoint's continuation state (absent in checkpoints written before it existed)."""
@@ -51,13 +52,12 @@ def restore_generators(states: dict[str, Any]) -> None:
         torch.cuda.set_rng_state_all([state.cpu() for state in states["cuda"]])
 
 
-def capture(runner: WavelanderRunner) -> dict[str, Any]:
-    """The continuation state of a runner between two iterations."""
-    logger = runner.logger
+def capture(env: LandingEnv, alg: PPO, logger: Logger) -> dict[str, Any]:
+    """The continuation state of a runner's env, algorithm and logger between two iterations."""
     return {
         "generators": generator_states(),
-        "env": runner.env.state_dict(),
-        "hidden": {"actor": runner.alg.actor.get_hidden_state(), "critic": runner.alg.critic.get_hidden_state()},
+        "env": env.state_dict(),
+        "hidden": {"actor": alg.actor.get_hidden_state(), "critic": alg.critic.get_hidden_state()},
         "logger": {
             "rewards": list(logger.rewbuffer),
             "lengths": list(logger.lenbuffer),
@@ -68,18 +68,19 @@ def capture(runner: WavelanderRunner) -> dict[str, Any]:
     }
 
 
-def restore(runner: WavelanderRunner, state: dict[str, Any]) -> None:
-    """Put a captured continuation state back into a runner built with the same config."""
-    runner.env.load_state_dict(state["env"])
-    runner.alg.actor.reset(hidden_state=state["hidden"]["actor"])
-    runner.alg.critic.reset(hidden_state=state["hidden"]["critic"])
-    logger, saved = runner.logger, state["logger"]
+def restore(state: dict[str, Any], env: LandingEnv, alg: PPO, logger: Logger) -> None:
+    """Put a captured continuation state back into a runner's env, algorithm and logger (built with the same
+    config)."""
+    env.load_state_dict(state["env"])
+    alg.actor.reset(hidden_state=state["hidden"]["actor"])
+    alg.critic.reset(hidden_state=state["hidden"]["critic"])
+    saved = state["logger"]
     logger.rewbuffer.clear()
     logger.rewbuffer.extend(saved["rewards"])
     logger.lenbuffer.clear()
     logger.lenbuffer.extend(saved["lengths"])
-    logger.cur_reward_sum = saved["reward_sum"].to(runner.device)
-    logger.cur_episode_length = saved["episode_length"].to(runner.device)
+    logger.cur_reward_sum = saved["reward_sum"].to(logger.device)
+    logger.cur_episode_length = saved["episode_length"].to(logger.device)
     logger.tot_timesteps = int(saved["timesteps"])
     restore_generators(state["generators"])
 

@@ -93,7 +93,7 @@ class WavelanderRunner(OnPolicyRunner):
         payload = self.alg.save()
         payload["iter"] = self.current_learning_iteration
         payload["infos"] = {**self.state(), **(infos or {})}
-        payload[resume.CONTINUATION] = resume.capture(self)
+        payload[resume.CONTINUATION] = resume.capture(self.env, self.alg, self.logger)
         save_atomic(payload, path)
         self.logger.save_model(path, self.current_learning_iteration)
 
@@ -113,5 +113,5 @@ class WavelanderRunner(OnPolicyRunner):
         self.current_learning_iteration = int(payload["iter"])
         self.continued = load_cfg is None and resume.CONTINUATION in payload
         if self.continued:
-            resume.restore(self, payload[resume.CONTINUATION])
+            resume.restore(payload[resume.CONTINUATION], self.env, self.alg, self.logger)
         return payload["infos"]
