@@ -54,3 +54,36 @@ def test_no_writable_cache_location_means_no_cache(tmp_path: Path) -> None:
     call = CALL.replace("from wavelander.sim import kernels as k", "import kernels as k")
     result = subprocess.run([sys.executable, "-c", call], capture_output=True, text=True, env=env, timeout=300)
     assert result.returncode == 0 and result.stdout.strip() == "1.0", result.stderr
+
+
+KERNEL = """from deck.limits import RATIO
+from wavelander.sim.kernels import jit
+
+
+@jit
+def scaled(x):
+    return RATIO * x
+"""
+"""A kernel that compiles in a constant of another module, as control/fused.py does control/hover_thrust.py's."""
+
+
+def test_a_changed_constant_of_another_module_reaches_the_cached_kernel(tmp_path: Path) -> None:
+    package = tmp_path / "src" / "deck"
+    package.mkdir(parents=True)
+    (package / "__init__.py").write_text("")
+    (package / "kernel.py").write_text(KERNEL)
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache"), "PYTHONPATH": str(tmp_path / "src")}
+    call = [sys.executable, "-c", "from deck.kernel import scaled; print(scaled(2.0))"]
+    printed = []
+    for ratio in (1.5, 1.5, 2.5):
+        (package / "limits.py").write_text(f"RATIO = {ratio}\n")
+        result = subprocess.run(call, capture_output=True, text=True, env=env, timeout=300)
+        assert result.returncode == 0, result.stderr
+        printed.append(result.stdout.strip())
+        assert list((tmp_path / "cache").rglob("*.nbi")), "the kernel is cached"
+    assert printed == ["3.0", "3.0", "5.0"]
+    fused = {
+        p.relative_to(Path(kernels.__file__).parents[1]).as_posix()
+        for p in kernels._package_imports("wavelander.control.fused")
+    }
+    assert {"control/fused.py", "control/hover_thrust.py", "sim/kernels.py"} <= fused

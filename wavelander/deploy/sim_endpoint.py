@@ -73,6 +73,8 @@ class EndpointReport:
     descent_setpoints: int = 0
     commands: list[tuple[int, int]] = field(default_factory=list)
     """(command, MAV_RESULT) of every COMMAND_LONG / COMMAND_INT answered."""
+    commands_nonfinite: int = 0
+    """Commands with an infinite parameter, refused with MAV_RESULT_DENIED (a NaN parameter means "unused")."""
     problems: list[str] = field(default_factory=list)
     """Every distinct STATUSTEXT sent (rejected setpoints, refused disarms, failsafes)."""
     holds: int = 0
@@ -193,7 +195,7 @@ class MavlinkEndpoint:
         if kind == "SET_POSITION_TARGET_LOCAL_NED" and self._ours(msg):
             self._setpoint(msg, t)
         elif kind in ("COMMAND_LONG", "COMMAND_INT") and self._ours(msg):
-            result = self._command(msg, t)
+            result = self._command(msg, t) if _finite_parameters(msg) else self._refuse_nonfinite(kind)
             self.report.commands.append((msg.command, result))
             self._ack(msg.command, result)
         elif kind == "SET_MODE" and msg.target_system in (0, 1):
@@ -203,6 +205,12 @@ class MavlinkEndpoint:
         elif kind == "PING" and msg.target_system == 0:
             reply = self.conn.mav.ping_encode(msg.time_usec, msg.seq, *self.client)
             self._later(self._now, "out", reply)
+
+    def _refuse_nonfinite(self, kind: str) -> int:
+        """A command with an infinite parameter: no autopilot acts on it, and rounding it would raise."""
+        self.report.commands_nonfinite += 1
+        self._say(self._now, f"{kind} parameter not finite")
+        return M.MAV_RESULT_DENIED
 
     def _ack(self, command: int, result: int) -> None:
         self._later(self._now, "out", self.conn.mav.command_ack_encode(command, result, 0, 0, *self.client))
@@ -393,6 +401,12 @@ class MavlinkEndpoint:
             self.conn.close()
         self.report.touchdown = self.plant.touchdown
         return self.report
+
+
+def _finite_parameters(msg: Any) -> bool:
+    """No parameter of a COMMAND_LONG (param1-7) or COMMAND_INT (param1-4, z) is infinite; NaN is "unused"."""
+    values = [getattr(msg, name, 0.0) for name in (*(f"param{i}" for i in range(1, 8)), "z")]
+    return not any(isinstance(v, float) and np.isinf(v) for v in values)
 
 
 def _number(value: float) -> float:

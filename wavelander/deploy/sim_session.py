@@ -59,6 +59,7 @@ def write_report(report: EndpointReport, ctx: Any) -> dict:
         "setpoints_accepted": report.setpoints_accepted,
         "setpoints_rejected": report.setpoints_rejected,
         "setpoints_nonfinite": report.setpoints_nonfinite,
+        "commands_nonfinite": report.commands_nonfinite,
         "setpoints_ignored": report.setpoints_ignored,
         "descent_setpoints": report.descent_setpoints,
         "hold_steps": report.holds,

@@ -8,8 +8,13 @@ fused multiply-add), so it gives the same bits; tests/sim/test_sim_kernels.py ch
 
 from __future__ import annotations
 
+import ast
 import contextlib
+import functools
+import hashlib
+import importlib.util
 import os
+import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypeVar, cast
@@ -28,12 +33,13 @@ leftover folder then shadows a later editable install."""
 def jit(function: F) -> F:
     """Compile once per machine (cached in CACHE_DIR), release the GIL, keep IEEE arithmetic (no fastmath); typed
     as the plain function, so that callers are checked against its signature. numba fixes a function's cache folder
-    when it is decorated, so the folder is set for the decoration only and other numba code keeps its own. A cache
-    folder that cannot be written means no cache (compiled in every process); a cache entry that cannot be read
-    (corrupt, truncated) is dropped and compiled again."""
+    when it is decorated, so the folder is set for the decoration only and other numba code keeps its own. The
+    folder is one per cache_key of the function's module, since numba checks a cached kernel against its own file
+    only. A cache folder that cannot be written means no cache (compiled in every process); a cache entry that
+    cannot be read (corrupt, truncated) is dropped and compiled again."""
     config: Any = numba.config  # its settings are set at import, so type checkers do not see them
     chosen = config.CACHE_DIR
-    folder = chosen or str(CACHE_DIR)
+    folder = str(Path(chosen or CACHE_DIR) / cache_key(function.__module__))
     cache = _writable(folder)
     config.CACHE_DIR = folder
     try:
@@ -43,6 +49,50 @@ def jit(function: F) -> F:
     if cache:
         _recompile_bad_entries(compiled._cache)
     return cast(F, compiled)
+
+
+@functools.cache
+def cache_key(module: str) -> str:
+    """16 hex digits of a hash of the package's version and of the source of `module` and of every module of its
+    package that it imports, directly or through another: a kernel compiles in the constants it reads from them
+    (control/fused.py reads control/hover_thrust.py's), so a change to any of them must be a cache miss."""
+    digest = hashlib.sha256(str(getattr(sys.modules.get(module.split(".")[0]), "__version__", "")).encode())
+    for path in sorted(_package_imports(module)):
+        digest.update(path.as_posix().encode() + b"\0" + path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+def _package_imports(module: str) -> set[Path]:
+    """The source files of `module` and of the modules of its top-level package it imports, transitively."""
+    root = module.split(".")[0]
+    root_file = getattr(sys.modules.get(root), "__file__", None)
+    if root_file is None:  # a namespace package: nothing to read
+        return set()
+    root_dir = Path(root_file).parent
+    found: set[Path] = set()
+    pending = [module]
+    while pending:
+        name = pending.pop()
+        path = _source(root_dir, name)
+        if path is None or path in found:
+            continue
+        found.add(path)
+        package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+        for node in ast.walk(ast.parse(path.read_bytes())):
+            if isinstance(node, ast.Import):
+                pending += [alias.name for alias in node.names if alias.name.split(".")[0] == root]
+            elif isinstance(node, ast.ImportFrom):
+                base = importlib.util.resolve_name("." * node.level + (node.module or ""), package)
+                if base.split(".")[0] == root:
+                    pending += [base, *(f"{base}.{alias.name}" for alias in node.names)]
+    return found
+
+
+def _source(root_dir: Path, module: str) -> Path | None:
+    """The source file of a module of the package in root_dir (None: not a module, e.g. a name in one)."""
+    parts = module.split(".")[1:]
+    candidates = [root_dir.joinpath(*parts).with_suffix(".py")] if parts else []
+    return next((c for c in [*candidates, root_dir.joinpath(*parts, "__init__.py")] if c.is_file()), None)
 
 
 def _writable(folder: str) -> bool:
