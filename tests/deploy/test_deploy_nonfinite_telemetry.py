@@ -31,6 +31,18 @@ def test_nan_state_messages_are_dropped_and_counted() -> None:
     assert tel.last_message == 2.0  # the link itself is alive
 
 
+def test_a_landing_target_with_a_zero_quaternion_is_dropped_and_counted() -> None:
+    mav = open_connection("udpout:127.0.0.1:9", 1, 1).mav  # encoding only: nothing is sent
+    tel = Telemetry()
+    tag = encode_landing_target(mav, 5_000_000, np.eye(3), np.array([0.1, 0.0, -1.0]))
+    tag.q = [0.0, 0.0, 0.0, 0.0]
+    tel.absorb(tag, 2.0)
+    assert tel.nonfinite == 1 and tel.tag_time is None and np.array_equal(tel.tag_rotation, np.eye(3))
+    tag.q = [1.0, 0.0, 0.0, 0.0]
+    tel.absorb(tag, 3.0)
+    assert tel.nonfinite == 1 and tel.tag_time == 3.0 and np.isfinite(tel.tag_rotation).all()
+
+
 class _Run:
     def __init__(self, tmp_path) -> None:
         self.run_dir = tmp_path

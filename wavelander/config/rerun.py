@@ -41,7 +41,15 @@ def recorded_overrides(run_dir: Path, given: list[str], drop: tuple[str, ...] = 
             fix="give a folder a wavelander run wrote, e.g. outputs/train/<run>",
         )
     again = {_key(o) for o in given}
-    recorded = [line for line in overrides_file.read_text().splitlines() if line.strip()]
+    try:
+        text = overrides_file.read_text()
+    except UnicodeDecodeError as error:
+        raise ConfigError(
+            f"{overrides_file} is not UTF-8 text (byte {error.start}): it was not written by wavelander, or was "
+            "damaged since",
+            fix="restore the run's overrides.txt (one override per line), or start a new run without resume=/--config",
+        ) from None
+    recorded = [line for line in text.splitlines() if line.strip()]
     kept = [o for o in recorded if _key(o) not in again and _key(o) not in drop]
     saved = OmegaConf.load(config_file)
     for key in POLICY_KEYS:

@@ -178,7 +178,8 @@ class OffboardNode:
         finally:
             self.result.nonfinite_telemetry = self.tel.nonfinite
             if self.tel.nonfinite:
-                self._event(f"{self.tel.nonfinite} telemetry message(s) with a non-finite field dropped")
+                count = self.tel.nonfinite
+                self._event(f"{count} telemetry message(s) with a non-finite field or a zero tag quaternion dropped")
         return self.result
 
     def _land(self) -> None:

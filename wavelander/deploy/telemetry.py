@@ -21,6 +21,9 @@ FINITE_FIELDS = {
     "LANDING_TARGET": ("x", "y", "z", "q"),
 }
 """Fields of each state message the node uses, all of which must be finite for it to be taken in."""
+QUATERNION_NORM_MIN = 0.5
+"""A LANDING_TARGET q shorter than this is no orientation (a unit quaternion's norm is 1; [0, 0, 0, 0] is what a
+publisher without one may send) and is dropped as a non-finite message is."""
 
 
 @dataclass
@@ -48,8 +51,8 @@ class Telemetry:
     airborne: bool = False
     acks: dict[int, int] = field(default_factory=dict)
     nonfinite: int = 0
-    """Position, attitude and tag messages dropped for a NaN or infinite field: one would poison the tag filter
-    and the lateral integral for the rest of the flight."""
+    """Position, attitude and tag messages dropped for a NaN or infinite field, or a tag quaternion that is no
+    rotation: one would poison the tag filter and the lateral integral for the rest of the flight."""
 
     def absorb(self, msg: Any, now: float) -> None:
         """Fold one received MAVLink message in (ENU/FLU from here on)."""
@@ -67,6 +70,8 @@ class Telemetry:
             self.custom_mode = msg.custom_mode
         elif kind in FINITE_FIELDS and not np.isfinite(np.hstack([getattr(msg, f) for f in FINITE_FIELDS[kind]])).all():
             self.nonfinite += 1
+        elif kind == "LANDING_TARGET" and np.linalg.norm(np.asarray(msg.q, dtype=float)) < QUATERNION_NORM_MIN:
+            self.nonfinite += 1  # no rotation: normalising it gives NaN
         elif kind == "LOCAL_POSITION_NED":
             self.position_time = now
             self.position = ned_to_enu(np.array([msg.x, msg.y, msg.z]))

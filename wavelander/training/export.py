@@ -69,6 +69,18 @@ def architecture(config: RootConfig) -> dict[str, Any]:
     }
 
 
+ARCHITECTURE_KEYS = (
+    "hidden_dims",
+    "activation",
+    "obs_normalization",
+    "rnn_type",
+    "rnn_hidden_dim",
+    "rnn_num_layers",
+    "init_std",
+)
+"""What architecture() records: everything export needs to rebuild the actor."""
+
+
 def actor_kwargs(arch: dict[str, Any]) -> dict[str, Any]:
     """rsl-rl RNNModel keyword arguments of an architecture dict."""
     return {
@@ -178,5 +190,14 @@ def export_checkpoint(
 ) -> Path:
     """Export one checkpoint file into out_dir (source_mlflow_run_id: the MLflow run that trained it, if known)."""
     payload = load_checkpoint(checkpoint)
+    infos = payload["infos"]
+    arch = infos.get("architecture") if isinstance(infos, dict) else None
+    missing = ARCHITECTURE_KEYS if not isinstance(arch, dict) else tuple(k for k in ARCHITECTURE_KEYS if k not in arch)
+    if missing:
+        raise CheckpointError(
+            f"checkpoint {checkpoint} does not record its network ({', '.join(missing)} missing from its infos' "
+            "architecture), so it cannot be rebuilt for export",
+            fix="export a checkpoint written by `wavelander train` (model_<iteration>.pt or best.pt of a run)",
+        )
     policy = InferencePolicy(actor_from_checkpoint(payload))
     return write_exported(policy, out_dir, policy_metadata(config, payload, checkpoint, source_mlflow_run_id))
