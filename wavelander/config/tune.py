@@ -33,6 +33,9 @@ class TuneConfig:
     """Objective, averaged over the grid's cells: one of METRICS (its direction is METRICS')."""
     sampler_seed: int = bounded(0, ge=0)
     """Seed of Optuna's TPE sampler."""
+    max_failures: int = bounded(10, ge=1)
+    """Failed trials (no metric value, or a sampled setting the config refuses) after which the study stops, in one
+    line: a metric no trial can give would otherwise keep it sampling for ever."""
 
     def check(self) -> tuple[list[str], str] | None:
         """The metric must be one the evaluation summary has."""

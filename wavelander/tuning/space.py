@@ -121,10 +121,10 @@ def parse_space(arguments: list[str]) -> Space:
             raise ConfigError(f"'{key}' cannot be tuned: it says how the study runs", fix="give it a single value")
         if parameter.kind != "categorical" and not parameter.low < parameter.high:
             raise ConfigError(f"{key}: empty search space [{parameter.low}, {parameter.high}]", fix="give low < high")
-        probe = parameter.choices[0] if parameter.choices else parameter.low
-        probe_text = probe if isinstance(probe, str) else repr(int(probe) if parameter.kind == "int" else probe)
-        try:
-            compose([*fixed, f"{key}={probe_text}"])
-        except ConfigError as error:
-            raise ConfigError(f"tuned key {key}: {error.problem}", fix=error.fix) from None
+        for probe in parameter.choices or (parameter.low, parameter.high):  # both ends, every choice
+            text = probe if isinstance(probe, str) else repr(int(probe) if parameter.kind == "int" else probe)
+            try:
+                compose([*fixed, f"{key}={text}"])
+            except ConfigError as error:
+                raise ConfigError(f"tuned key {key}: {error.problem}", fix=error.fix) from None
     return Space(fixed=fixed, parameters=parameters)

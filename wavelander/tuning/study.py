@@ -3,8 +3,9 @@ keep every trial in trials.json so that an interrupted study resumes where it st
 
 Each trial is a run context (an MLflow child of the study's run) in trials/<its overrides>-<hash>/; its training
 and evaluation go through the ablation cell's train_policy and evaluate_policy, so a trial interrupted mid-way is
-finished, not redone, when the study resumes (Optuna is asked to enqueue its parameters again). The study's own
-sampler state is not stored: the resumed study re-reads the finished trials and samples on from them.
+finished, not redone, when the study resumes. The sampler's state is its seed and the answers it was given, so a
+resumed study asks it again for every recorded trial and tells it the recorded outcome: it then samples on as the
+uninterrupted study would, and the interrupted trial is the one it asks for again.
 """
 
 from __future__ import annotations
@@ -23,9 +24,16 @@ from wavelander.ablation.cell import evaluate_policy, train_policy
 from wavelander.config.compose import compose, quote_value
 from wavelander.config.root import RootConfig
 from wavelander.config.tune import METRICS
-from wavelander.errors import ConfigError
+from wavelander.errors import ConfigError, WavelanderError
 from wavelander.runtime.run_context import RunContext, run_context, safe_name
 from wavelander.tuning.space import PLACEMENT, Space
+
+
+class FailureBudget(WavelanderError):
+    """tune.max_failures trials failed: the study stops (its trials so far are kept)."""
+
+    exit_code = 1
+
 
 TRIALS = "trials.json"
 """The study folder's record of every trial asked so far (state, parameters, value)."""
@@ -71,7 +79,7 @@ def describe(config: RootConfig, space: Space, folder: Path) -> str:
 def study_dir(config: RootConfig, space: Space) -> Path:
     """The study's folder: a readable label and a hash of its space, fixed overrides and tuning settings (trials
     aside), so that the same command finds the same study (which is what makes a re-run resume it)."""
-    settings = {k: v for k, v in vars(config.tune).items() if k != "trials"}
+    settings = {k: v for k, v in vars(config.tune).items() if k not in ("trials", "max_failures")}
     digest = hashlib.sha256(json.dumps([space.identity(), settings], sort_keys=True).encode()).hexdigest()[:8]
     label = safe_name("_".join(p.key for p in space.parameters))[:80]
     return Path(config.output_dir) / "tune" / f"{label}-{digest}"
@@ -131,11 +139,47 @@ def _write_best(study_dir: Path, config: RootConfig, trials: list[dict[str, Any]
     return payload
 
 
+def _replay(study: Any, space: Space, trials: list[dict[str, Any]]) -> tuple[list[dict[str, Any]], Any]:
+    """Ask the sampler again for every recorded trial, in order, and tell it the recorded outcome: its state is its
+    seed and the answers it was given, so it then samples on as the uninterrupted study would. Returns the finished
+    records and, for an interrupted one, its trial asked again with its overrides (to be flown: its folder keeps
+    what it finished). A record the sampler does not give again (another Optuna version or sampler) is added as it
+    was recorded instead, and the study samples on from the records, no longer as it would have."""
+    from optuna.distributions import json_to_distribution
+    from optuna.trial import TrialState, create_trial
+
+    kept: list[dict[str, Any]] = []
+    replaying = True
+    for record in trials:
+        if replaying:
+            trial = study.ask()
+            overrides = [parameter.suggest(trial) for parameter in space.parameters]
+            if overrides == record["overrides"] and record["state"] == "RUNNING":
+                return kept, (trial, overrides)
+            if overrides == record["overrides"]:
+                if record["state"] == "COMPLETE":
+                    study.tell(trial, record["value"])
+                else:
+                    study.tell(trial, state=TrialState.FAIL)
+                kept.append(record)
+                continue
+            study.tell(trial, state=TrialState.FAIL)
+            replaying = False
+        distributions = {k: json_to_distribution(v) for k, v in record["distributions"].items()}
+        if record["state"] == "COMPLETE":
+            study.add_trial(create_trial(params=record["params"], distributions=distributions, value=record["value"]))
+        elif record["state"] == "RUNNING":
+            study.enqueue_trial(record["params"])
+        if record["state"] != "RUNNING":
+            kept.append(record)
+    return kept, None
+
+
 def run_study(config: RootConfig, ctx: RunContext, space: Space) -> dict | None:
     """Run the study in ctx.run_dir until it holds tune.trials finished trials; returns best.yaml's content."""
     import optuna
-    from optuna.distributions import distribution_to_json, json_to_distribution
-    from optuna.trial import TrialState, create_trial
+    from optuna.distributions import distribution_to_json
+    from optuna.trial import TrialState
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)  # add_trial, enqueue_trial in optuna 2
@@ -144,19 +188,16 @@ def run_study(config: RootConfig, ctx: RunContext, space: Space) -> dict | None:
     sampler = optuna.samplers.TPESampler(seed=tune.sampler_seed)
     study = optuna.create_study(direction=METRICS[tune.metric], sampler=sampler)
     trials = read_trials(study_dir)
-    for record in trials:
-        distributions = {k: json_to_distribution(v) for k, v in record["distributions"].items()}
-        if record["state"] == "COMPLETE":
-            study.add_trial(create_trial(params=record["params"], distributions=distributions, value=record["value"]))
-        elif record["state"] == "RUNNING":
-            study.enqueue_trial(record["params"])
-    kept = [t for t in trials if t["state"] != "RUNNING"]
+    kept, pending = _replay(study, space, trials)
     finished = sum(t["state"] == "COMPLETE" for t in kept)
     if trials:
         ctx.console.print(f"resuming {study_dir}: {finished} of {tune.trials} trials finished before")
     while finished < tune.trials:
-        trial = study.ask()
-        overrides = [parameter.suggest(trial) for parameter in space.parameters]
+        if pending is None:
+            trial = study.ask()
+            overrides = [parameter.suggest(trial) for parameter in space.parameters]
+        else:
+            (trial, overrides), pending = pending, None
         record = {
             "number": len(kept),
             "overrides": overrides,
@@ -169,7 +210,10 @@ def run_study(config: RootConfig, ctx: RunContext, space: Space) -> dict | None:
         record["run_dir"] = str(trial_dir)
         atomic.write_json(study_dir / TRIALS, {"trials": [*kept, record]})
         ctx.console.print(f"trial {record['number']} ({finished + 1} of {tune.trials}): {' '.join(overrides)}")
-        value = run_trial(config, ctx, space, overrides, trial_dir)
+        try:
+            value = run_trial(config, ctx, space, overrides, trial_dir)
+        except ConfigError as error:  # a sampled setting the config refuses: this trial fails, the study goes on
+            value, record["error"] = math.nan, error.one_line()
         if math.isnan(value):
             study.tell(trial, state=TrialState.FAIL)
             record["state"] = "FAIL"
@@ -180,6 +224,15 @@ def run_study(config: RootConfig, ctx: RunContext, space: Space) -> dict | None:
         kept.append(record)
         atomic.write_json(study_dir / TRIALS, {"trials": kept})
         best = _write_best(study_dir, config, kept, space)
-        shown = "no value (no cell has the metric)" if math.isnan(value) else f"{tune.metric} {value:.4f}"
+        failed = record.get("error", "no value (no cell has the metric)")
+        shown = failed if math.isnan(value) else f"{tune.metric} {value:.4f}"
         ctx.console.print(f"trial {record['number']}: {shown}; best so far {best['value'] if best else '-'}")
+        failures = sum(t["state"] == "FAIL" for t in kept)
+        if math.isnan(value) and failures >= tune.max_failures:
+            raise FailureBudget(
+                f"{failures} trials of {study_dir} failed (the last: {failed}); the study stops at "
+                f"tune.max_failures={tune.max_failures} with {finished} of {tune.trials} trials finished",
+                fix=f"widen the search space or the time limit so that episodes give {tune.metric}, choose another "
+                "tune.metric, or raise tune.max_failures and re-run the same command",
+            )
     return _write_best(study_dir, config, kept, space)
