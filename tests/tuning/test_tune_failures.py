@@ -33,6 +33,7 @@ def test_a_metric_no_trial_can_give_stops_the_study_at_its_failure_budget(isolat
         ("eval.wait_calm.tilt_max=interval(0.05,-0.01)", "empty search space"),
         ("eval.wait_calm.tilt_max=interval(-0.05,0.1)", "tuned key eval.wait_calm.tilt_max"),
         ("vehicle=choice(cf2,nope)", "nope"),
+        ("eval.wait_calm.tilt_max=range(1,5,0)", "a range with step 0 has no values; fix: give a non-zero step"),
     ],
 )
 def test_a_space_the_config_refuses_at_an_end_or_choice_fails_the_dry_run(
@@ -41,6 +42,14 @@ def test_a_space_the_config_refuses_at_an_end_or_choice_fails_the_dry_run(
     result = CliRunner().invoke(app, ["tune", *isolated, space, *SMALL, "--dry-run"])
     assert result.exit_code == 2 and expected in result.output, result.output
     assert len(result.output.strip().splitlines()) == 1
+
+
+def test_an_interval_of_integers_samples_integers(isolated: list[str]) -> None:
+    result = CliRunner().invoke(
+        app, ["tune", *isolated, "eval.predictive.ar_order=interval(10,40)", *SMALL, "--dry-run"]
+    )
+    assert result.exit_code == 0, result.output
+    assert "eval.predictive.ar_order: int in [10.0, 40.0] (uniform)" in result.output
 
 
 def _asked(study, space, count: int) -> list[dict]:

@@ -5,6 +5,7 @@ figures and MLflow logs; `resume=<eval run folder>` keeps the episodes that fold
 from __future__ import annotations
 
 import dataclasses
+import json
 import shlex
 from pathlib import Path
 
@@ -52,6 +53,15 @@ def _expected(config: RootConfig, vehicles: list[VehicleConfig], waves: list[Wav
     """Every episode the plan flies, as (vehicle, wave, strategy, seed)."""
     e = config.eval
     return {(v.name, w.name, s, i) for v in vehicles for w in waves for s in e.strategies for i in range(e.seeds)}
+
+
+def _earlier_wall(out: Path) -> float:
+    """The wall time the folder's earlier runs took (summary.json of a finished one), 0 when it has none: a resume
+    adds its own to it rather than replacing it."""
+    try:
+        return float(json.loads((out / "summary.json").read_text())["wall_s"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return 0.0
 
 
 def _sim_seconds(rows: list[dict], config: RootConfig) -> float:
@@ -129,7 +139,8 @@ def run(config: RootConfig, ctx: RunContext, policy: ExportedPolicy | None = Non
         "policy": policy_file,
         "success_threshold": config.eval.success_threshold,
         "episodes": len(rows),
-        "wall_s": wall,
+        "wall_s": _earlier_wall(out) + wall if config.resume else wall,
+        "wall_s_this_run": wall,
         "simulated_s": simulated,
         "sim_s_per_wall_s": speed,
         "cells": cells,

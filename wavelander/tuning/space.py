@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import re
 from dataclasses import dataclass
 from typing import Any
 
@@ -28,6 +29,10 @@ NOT_TUNABLE = ("output_dir", "tracking", "ablation", "tune", "resume", "run_name
 PLACEMENT = ("output_dir", "tracking", "run_name", "tune.trials", "eval.threads", "ppo.torch_threads")
 """Override keys left out of the study folder's identity: a re-run with more trials or another folder extends the
 same study."""
+
+
+INT_INTERVAL = re.compile(r"interval\(\s*[-+]?\d+\s*,\s*[-+]?\d+\s*\)")
+"""interval(a, b) with both ends written as integers: an int parameter."""
 
 
 @dataclass(frozen=True)
@@ -87,8 +92,10 @@ def _parameter(override: Override) -> Parameter:
     sweep = override.value()
     log = isinstance(sweep, IntervalSweep) and "log" in sweep.tags
     if isinstance(sweep, IntervalSweep):
-        ints = isinstance(sweep.start, int) and isinstance(sweep.end, int)
+        ints = INT_INTERVAL.search(override.input_line or "") is not None  # Hydra's parser makes both ends floats
         return Parameter(key, "int" if ints else "float", float(sweep.start or 0), float(sweep.end or 0), log=log)
+    if isinstance(sweep, RangeSweep) and not sweep.step:
+        raise ConfigError(f"{override.input_line}: a range with step 0 has no values", fix="give a non-zero step")
     if isinstance(sweep, RangeSweep) and all(isinstance(v, int) for v in (sweep.start, sweep.stop, sweep.step)):
         step = int(sweep.step or 1)
         last = int(sweep.start or 0) + step * ((int(sweep.stop or 0) - int(sweep.start or 0) - 1) // step)
