@@ -199,5 +199,12 @@ def export_checkpoint(
             "architecture), so it cannot be rebuilt for export",
             fix="export a checkpoint written by `wavelander train` (model_<iteration>.pt or best.pt of a run)",
         )
+    broken = [k for k, v in payload["actor_state_dict"].items() if v.is_floating_point() and not v.isfinite().all()]
+    if broken:
+        raise CheckpointError(
+            f"checkpoint {checkpoint} has non-finite actor weights ({', '.join(broken[:3])}): its policy would "
+            "command NaN",
+            fix="export an earlier checkpoint of the run (model_<iteration>.pt) whose weights are finite",
+        )
     policy = InferencePolicy(actor_from_checkpoint(payload))
     return write_exported(policy, out_dir, policy_metadata(config, payload, checkpoint, source_mlflow_run_id))
