@@ -65,14 +65,22 @@ def interrupt_message(error: KeyboardInterrupt) -> str:
 
 
 def note_drift(folder: Path, config, given: list[str]) -> None:
-    """Say on stderr which settings of a restored run now differ from its config.yaml though not given again."""
-    from wavelander.config.rerun import drift
+    """Say on stderr which settings of a restored run now differ from its config.yaml though not given again, and
+    whether that is an edit of its overrides.txt rather than a preset or default that changed since."""
+    from wavelander.config.rerun import drift, edited
 
     changed = drift(folder, config, given)
-    if changed:
+    listed = f": {', '.join(changed[:5])}" if changed else ""
+    if edited(folder):
+        typer.echo(
+            f"note: {folder}/overrides.txt was edited since the run wrote it: the run is restored from the edited "
+            f"overrides ({len(changed)} setting(s) now differ from its config.yaml{listed})",
+            err=True,
+        )
+    elif changed:
         typer.echo(
             f"note: {len(changed)} setting(s) now differ from {folder}/config.yaml though not given again "
-            f"(a preset or default changed since): {', '.join(changed[:5])}",
+            f"(a preset or default changed since){listed}",
             err=True,
         )
 

@@ -8,6 +8,8 @@ started, so only in config.yaml) is named explicitly, so that a newer export is 
 
 from __future__ import annotations
 
+import hashlib
+import json
 from pathlib import Path
 
 from omegaconf import OmegaConf
@@ -52,11 +54,25 @@ def recorded_overrides(run_dir: Path, given: list[str], drop: tuple[str, ...] = 
     recorded = [line for line in text.splitlines() if line.strip()]
     kept = [o for o in recorded if _key(o) not in again and _key(o) not in drop]
     saved = OmegaConf.load(config_file)
+    placed = OmegaConf.select(saved, "output_dir", default=None)
+    if placed is not None and not any(_key(o) == "output_dir" for o in [*kept, *given]):
+        kept.append(f"output_dir={quote_value(placed)}")  # an emptied overrides.txt still writes where the run did
     for key in POLICY_KEYS:
         value = OmegaConf.select(saved, key, default=None)
         if value is not None and key not in again:
             kept = [o for o in kept if _key(o) != key] + [f"{key}={quote_value(value)}"]
     return [*kept, *given]
+
+
+def edited(run_dir: Path) -> bool:
+    """Whether run_dir's overrides.txt differs from what the run wrote (provenance.json records its hash; a run
+    from before that record is taken as unedited)."""
+    try:
+        recorded = json.loads((run_dir / "provenance.json").read_text()).get("overrides_sha256")
+        text = (run_dir / OVERRIDES_FILE).read_bytes()
+    except (OSError, ValueError, AttributeError):
+        return False
+    return recorded is not None and hashlib.sha256(text).hexdigest() != recorded
 
 
 def run_folder_of(config_yaml: Path) -> Path:

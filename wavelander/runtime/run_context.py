@@ -9,6 +9,7 @@ interrupt marks the run FAILED or KILLED, in MLflow and in the folder's status.j
 from __future__ import annotations
 
 import errno
+import hashlib
 import random
 import re
 import signal
@@ -215,7 +216,8 @@ def run_context(
         run_dir.mkdir(parents=True, exist_ok=True)
         held = lock.acquire(run_dir)
         shown = [redact(o) for o in overrides]
-        atomic.write_text(run_dir / "overrides.txt", "\n".join(shown) + ("\n" if shown else ""))
+        recorded = "\n".join(shown) + ("\n" if shown else "")
+        atomic.write_text(run_dir / "overrides.txt", recorded)
     except OSError as error:
         cause = f"{error.strerror or type(error).__name__}: {error.filename or given or output_dir}"
         if error.errno == errno.ENAMETOOLONG and config.run_name:
@@ -235,7 +237,7 @@ def run_context(
 
     structured = OmegaConf.structured(redact_config(config))
     atomic.write_text(run_dir / "config.yaml", OmegaConf.to_yaml(structured))
-    origin = provenance(argv)
+    origin = {**provenance(argv), "overrides_sha256": hashlib.sha256(recorded.encode()).hexdigest()}
     atomic.write_json(run_dir / "provenance.json", origin)
 
     tracker = Tracker(resolve_uri(config.tracking, output_dir), output_dir, run_dir)
