@@ -81,3 +81,13 @@ def test_action_clip_zero_is_refused_by_eval_before_any_run(tmp_path: Path) -> N
 def test_the_shipped_policies_pass_their_checks(tmp_path: Path, name: str) -> None:
     policy = load_policy(str(shipped_policy(name)), str(tmp_path))
     assert 0 < policy.action_clip <= 5.0
+
+
+def test_a_policy_slower_than_its_control_period_is_refused_with_its_measured_time(tmp_path: Path) -> None:
+    folder = tmp_path / "fast_rate"
+    folder.mkdir()
+    (folder / "policy.onnx").write_bytes(shipped_policy().with_name("policy.onnx").read_bytes())
+    (folder / "policy.json").write_text(json.dumps({"control_dt": 1e-7}))  # 10 MHz: no network keeps up
+    with pytest.raises(CheckpointError, match=r"ms per control step of one episode here, more than its control") as e:
+        load_policy(str(folder / "policy.onnx"), str(tmp_path))
+    assert "period of 0.0001 ms" in e.value.one_line() and "\n" not in e.value.one_line()

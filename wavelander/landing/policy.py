@@ -14,6 +14,7 @@ read (landing/policy_meta.py).
 
 from __future__ import annotations
 
+import time
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -36,6 +37,10 @@ PROBE_ROWS = 16
 """Observations in the load-time probe batch."""
 PROBE_STEPS = 8
 """Control steps of the load-time probe (so that the recurrent state is exercised too)."""
+SPEED_WARMUP_STEPS = 3
+"""Control steps run before the speed probe times any (first calls compile or allocate)."""
+SPEED_PROBE_STEPS = 9
+"""Control steps of one episode the speed probe times (their median is compared with the control period)."""
 
 
 @dataclass(frozen=True)
@@ -321,6 +326,8 @@ def load_policy(
     if action.shape != (1,):
         raise CheckpointError(f"{file} returns actions of shape {tuple(action.shape)}", fix="export a [B, 1] action")
     probe_finite(policy)
+    if isinstance(module, OnnxModule):  # TorchScript's profiling executor makes its first calls no measure
+        probe_speed(policy)
     if control_dt is not None and abs(policy.control_dt - control_dt) > 1e-9:
         raise CheckpointError(
             f"{file} was trained at control_dt={policy.control_dt} s, this run uses {control_dt} s",
@@ -347,3 +354,24 @@ def probe_finite(policy: ExportedPolicy, steps: int = PROBE_STEPS) -> None:
                 f"{np.round(obs[row], 3).tolist()}",
                 fix="re-export a policy from a checkpoint whose weights are finite (an earlier model_<iteration>.pt)",
             )
+
+
+def probe_speed(policy: ExportedPolicy) -> None:
+    """Time one episode's control step (the median of SPEED_PROBE_STEPS after a warm-up); an ONNX policy slower than
+    its control period cannot command at the rate it was trained at, so it is refused before it flies."""
+    probe = ExportedPolicy(policy.module, policy.meta, policy.path)
+    probe.reset(1)
+    obs = np.array([[1.0, 0.0, 0.05, 0.0]])
+    times = []
+    for step in range(SPEED_WARMUP_STEPS + SPEED_PROBE_STEPS):
+        start = time.perf_counter()
+        probe.act(obs)
+        if step >= SPEED_WARMUP_STEPS:
+            times.append(time.perf_counter() - start)
+    per_step = float(np.median(times))
+    if per_step > policy.control_dt:
+        raise CheckpointError(
+            f"{policy.path} takes {per_step * 1e3:.3g} ms per control step of one episode here, more than its control "
+            f"period of {policy.control_dt * 1e3:.3g} ms: it cannot command at the rate it was trained at",
+            fix="export a lighter policy (fewer or narrower layers), or run it on a faster machine",
+        )
