@@ -154,7 +154,10 @@ class Trainer:
         """What a resume of this run does again: the iterations finished after its latest checkpoint."""
         latest = periodic_checkpoints(self.ctx.run_dir)
         if not latest:
-            return f"no checkpoint was written yet: a resume starts again at iteration 1 ({self.completed} done)"
+            return (
+                f"no checkpoint was written yet ({self.completed} iteration(s) done), so there is nothing to resume "
+                "from: run the command again"
+            )
         redo = self.completed - (int(periodic_iteration(latest[-1]) or 0) + 1)
         if redo <= 0:
             return f"a resume goes on after {latest[-1].name}, the last iteration trained"
