@@ -14,7 +14,7 @@ from wavelander.cli.main import app
 
 import wavelander.evaluation.grid as grid
 
-TIMING = ("wall_s", "sim_s_per_wall_s")
+TIMING = ("wall_s", "wall_s_this_run", "sim_s_per_wall_s")
 """summary.json keys that measure the machine, not the grid."""
 
 
