@@ -12,7 +12,7 @@ from helpers.policies import write_policy
 from typer.testing import CliRunner
 from wavelander.cli.main import app
 
-TIMING = ("wall_s", "sim_s_per_wall_s")
+TIMING = ("wall_s", "wall_s_this_run", "sim_s_per_wall_s")
 
 
 @pytest.fixture(scope="module")
