@@ -8,12 +8,13 @@ slew-rate limit on its command (landing/command.py), which act() then applies as
 Any ONNX policy flies too (`--policy x.onnx`, OnnxModule): input `obs` [B, 4], output `actions` [B, 1] in m/s, and
 optional recurrent pairs `h_in<suffix>` -> `h_out<suffix>` (zeros at episode start). policy.json is optional there:
 without it the task's defaults hold (action clip 0.45 m/s, control_dt 0.02 s, no slew-rate limit); one beside the
-file sets action_clip, control_dt and command_rate_max.
+file sets action_clip, control_dt and command_rate_max. Every field of policy.json is range-checked when it is
+read (landing/policy_meta.py).
 """
 
 from __future__ import annotations
 
-import json
+import time
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -23,8 +24,9 @@ import torch
 
 from wavelander.errors import CheckpointError
 from wavelander.landing.command import limit_command
-from wavelander.landing.observation import OBSERVATION_NAMES, OBSERVATION_SIZE
+from wavelander.landing.observation import OBSERVATION_SIZE
 from wavelander.landing.onnx_policy import ACTION_OUTPUT, OBS_INPUT, OnnxModule
+from wavelander.landing.policy_meta import read_meta
 from wavelander.policies import SHIPPED, shipped_policy
 
 CHUNK = 128
@@ -36,6 +38,10 @@ PROBE_ROWS = 16
 """Observations in the load-time probe batch."""
 PROBE_STEPS = 8
 """Control steps of the load-time probe (so that the recurrent state is exercised too)."""
+SPEED_WARMUP_STEPS = 3
+"""Control steps run before the speed probe times any (first calls compile or allocate)."""
+SPEED_PROBE_STEPS = 9
+"""Control steps of one episode the speed probe times (their median is compared with the control period)."""
 
 
 @dataclass(frozen=True)
@@ -203,41 +209,6 @@ BARE_ONNX_META = {"action_clip": 0.45, "control_dt": 0.02, "command_rate_max": N
 (EnvConfig.action_clip, RootConfig.control_dt), no slew-rate limit."""
 
 
-def _read_meta(meta_file: Path, required: tuple[str, ...]) -> dict:
-    """policy.json, checked: a JSON object with the required keys as numbers and a valid command_rate_max."""
-    try:
-        meta = json.loads(meta_file.read_text())
-    except (json.JSONDecodeError, UnicodeDecodeError) as error:
-        reason = error.msg if isinstance(error, json.JSONDecodeError) else error.reason
-        raise CheckpointError(f"{meta_file} is not valid JSON ({reason})", fix="re-export the policy") from None
-    if not isinstance(meta, dict):
-        raise CheckpointError(f"{meta_file} is not a JSON object", fix="re-export the policy")
-    missing = [k for k in required if k not in meta]
-    if missing:
-        raise CheckpointError(f"{meta_file} lacks {', '.join(missing)}", fix="re-export the policy")
-    for key in [k for k in (*required, "action_clip", "control_dt", "obs_size") if k in meta]:
-        try:
-            int(meta[key]) if key in ("rnn_num_layers", "rnn_hidden_dim", "obs_size") else float(meta[key])
-        except (TypeError, ValueError):
-            raise CheckpointError(
-                f"{meta_file}: {key}={meta[key]!r} is not a number", fix="re-export the policy"
-            ) from None
-    rate = meta.get("command_rate_max")
-    if rate is not None and (isinstance(rate, bool) or not isinstance(rate, (int, float)) or not rate > 0):
-        raise CheckpointError(
-            f"{meta_file}: command_rate_max={rate!r} is not a positive number or null", fix="re-export the policy"
-        )
-    if int(meta.get("obs_size", OBSERVATION_SIZE)) != OBSERVATION_SIZE or list(
-        meta.get("observation", OBSERVATION_NAMES)
-    ) != list(OBSERVATION_NAMES):
-        raise CheckpointError(
-            f"{meta_file} expects a {meta.get('obs_size')}-entry observation {meta.get('observation')}, "
-            f"evaluation gives {OBSERVATION_SIZE} {list(OBSERVATION_NAMES)}",
-            fix="export a policy trained on the [h, hdot, tilt, tilt_rate] observation",
-        )
-    return meta
-
-
 def load_policy(
     path: str | None, output_dir: str, backend: str = "torchscript", control_dt: float | None = None
 ) -> ExportedPolicy:
@@ -250,7 +221,7 @@ def load_policy(
     meta_file = file.with_name("policy.json")
     if file.suffix == ".onnx":
         backend = "onnx"
-        meta = {**BARE_ONNX_META, **_read_meta(meta_file, ())} if meta_file.is_file() else dict(BARE_ONNX_META)
+        meta = {**BARE_ONNX_META, **read_meta(meta_file, ())} if meta_file.is_file() else dict(BARE_ONNX_META)
     elif backend == "torchscript" and not is_torchscript_archive(file):
         raise CheckpointError(
             f"{file} is not a loadable TorchScript policy: no torch.jit.save archive of forward(obs [B, 4], hidden)",
@@ -259,7 +230,7 @@ def load_policy(
     elif not meta_file.is_file():
         raise CheckpointError(f"{meta_file} is missing", fix="re-export the policy (wavelander export)")
     else:
-        meta = _read_meta(meta_file, ("action_clip", "control_dt", "rnn_num_layers", "rnn_hidden_dim", "obs_size"))
+        meta = read_meta(meta_file, ("action_clip", "control_dt", "rnn_num_layers", "rnn_hidden_dim", "obs_size"))
     if backend == "onnx":
         file = file.with_name("policy.onnx") if file.suffix != ".onnx" else file
         if not file.is_file():
@@ -278,6 +249,8 @@ def load_policy(
     policy = ExportedPolicy(module, meta, file)
     check_action_shape(policy)
     probe_finite(policy)
+    if isinstance(module, OnnxModule):  # TorchScript's profiling executor makes its first calls no measure
+        probe_speed(policy)
     if control_dt is not None and abs(policy.control_dt - control_dt) > 1e-9:
         raise CheckpointError(
             f"{file} was trained at control_dt={policy.control_dt} s, this run uses {control_dt} s",
@@ -332,3 +305,24 @@ def probe_finite(policy: ExportedPolicy, steps: int = PROBE_STEPS) -> None:
                 f"{np.round(obs[row], 3).tolist()}",
                 fix="re-export a policy from a checkpoint whose weights are finite (an earlier model_<iteration>.pt)",
             )
+
+
+def probe_speed(policy: ExportedPolicy) -> None:
+    """Time one episode's control step (the median of SPEED_PROBE_STEPS after a warm-up); an ONNX policy slower than
+    its control period cannot command at the rate it was trained at, so it is refused before it flies."""
+    probe = ExportedPolicy(policy.module, policy.meta, policy.path)
+    probe.reset(1)
+    obs = np.array([[1.0, 0.0, 0.05, 0.0]])
+    times = []
+    for step in range(SPEED_WARMUP_STEPS + SPEED_PROBE_STEPS):
+        start = time.perf_counter()
+        probe.act(obs)
+        if step >= SPEED_WARMUP_STEPS:
+            times.append(time.perf_counter() - start)
+    per_step = float(np.median(times))
+    if per_step > policy.control_dt:
+        raise CheckpointError(
+            f"{policy.path} takes {per_step * 1e3:.3g} ms per control step of one episode here, more than its control "
+            f"period of {policy.control_dt * 1e3:.3g} ms: it cannot command at the rate it was trained at",
+            fix="export a lighter policy (fewer or narrower layers), or run it on a faster machine",
+        )
