@@ -60,6 +60,7 @@ def test_experiment_robust_is_stage_two_plus_thrust_limits_and_rotor_lag_and_the
         "rotor_tau_max_s": 0.08,
     }
     assert robust.env == replace(stage2.env, **added)
-    assert (robust.ppo, robust.reward, robust.curriculum) == (stage2.ppo, stage2.reward, stage2.curriculum)
+    assert robust.ppo == replace(stage2.ppo, init_noise_std=0.3)  # the start from an export's noise
+    assert (robust.reward, robust.curriculum) == (stage2.reward, stage2.curriculum)
     for config in (stage2, compose(["reward=paper", "ppo=paper"])):
         assert (config.env.thrust_to_weight_min, config.env.rotor_tau_max_s) == (None, 0.0)
