@@ -155,12 +155,15 @@ def evaluate(
     policy: Policy = None,
     traces: Annotated[int | None, typer.Option(min=0, help="Write per-step traces of the first K seeds.")] = None,
     grid: Annotated[str | None, typer.Option(help="Evaluation preset to run, e.g. 'paper' for the full grid.")] = None,
+    shards: Annotated[int | None, typer.Option(help="Jobs the paired seeds are split over (eval.shards, 1).")] = None,
+    launcher: Annotated[str | None, typer.Option(help="joblib, submitit_local or submitit_slurm (shards).")] = None,
     config: Rerun = None,
     dry_run: DryRun = False,
 ) -> None:
     """Evaluate vertical strategies in MuJoCo on paired seeds and write the paper's table and figures."""
     extra = [f"eval={grid}"] if grid else []
     extra += _flags({"eval.seeds": seeds, "eval.policy": policy, "eval.traces": traces})
+    extra += _flags({"eval.shards": shards, "eval.launcher": launcher})
     _dispatch("evaluate", extra + (overrides or []), dry_run, rerun=config)
 
 

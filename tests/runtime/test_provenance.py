@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 import wavelander
-from wavelander.ablation.launch import run_children
+from wavelander.runtime.launcher import run_children
 
 ROOT = Path(__file__).resolve().parents[2]
 PROBE = (

@@ -6,20 +6,15 @@ says FINISHED for the same identity are skipped, failed or interrupted ones are 
 
 from __future__ import annotations
 
-import contextlib
 import os
-import signal
-import subprocess
-import sys
 
 from wavelander.ablation.sweep import Sweep
 from wavelander.config.compose import quote_value
 from wavelander.config.root import RootConfig
 from wavelander.errors import ConfigError
+from wavelander.runtime.launcher import multirun_command, run_children
 from wavelander.runtime.run_context import RunContext
 
-STOP_GRACE_S = 60.0
-"""Seconds the launched cells get to record an interrupt before they are terminated, then killed."""
 STOPPED = "stopped"
 """Marker file in the sweep folder: an interrupted joblib worker writes it, so that the cells still queued behind it
 return at once instead of starting; each launch removes it."""
@@ -56,52 +51,16 @@ def describe(config: RootConfig, sweep: Sweep, plan: dict) -> None:
 def launch(config: RootConfig, ctx: RunContext, indices: list[int]) -> None:
     """Run the cells `indices` through the Hydra app with the configured launcher, in a child process."""
     settings = config.ablation
-    command = [
-        sys.executable,
-        "-m",
-        "wavelander.ablation.hydra_app",
-        "--multirun",
+    sweep = [
         f"ablation.cell={','.join(str(i) for i in indices)}",
         f"ablation.sweep_dir={quote_value(str(ctx.run_dir.resolve()))}",
         f"ablation.parent_run_id={ctx.mlflow_run_id or 'null'}",
         f"ablation.launcher={settings.launcher}",
         f"ablation.n_jobs={settings.n_jobs}",
-        f"hydra.sweep.dir={quote_value(str(ctx.run_dir.resolve() / 'hydra'))}",
     ]
-    if settings.launcher != "basic":
-        command.append(f"hydra/launcher={settings.launcher}")
-    if settings.launcher == "joblib":
-        command.append(f"hydra.launcher.n_jobs={settings.n_jobs}")
+    hydra_dir = str(ctx.run_dir.resolve() / "hydra")
+    command = multirun_command("wavelander.ablation.hydra_app", sweep, settings.launcher, settings.n_jobs, hydra_dir)
     ctx.console.print(f"launching {len(indices)} cell(s) with the {settings.launcher} launcher")
     (ctx.run_dir / STOPPED).unlink(missing_ok=True)
     env = {**os.environ, "MLFLOW_TRACKING_URI": ctx.tracker.uri}  # the sweep's store, credentials included
-    run_children(command, cells_in_workers=settings.launcher == "joblib", env=env)
-
-
-def _ignore_interrupts() -> None:
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
-def run_children(command: list[str], cells_in_workers: bool = False, env: dict[str, str] | None = None) -> int:
-    """Run the launcher in its own process group; an interrupt or SIGTERM of this process is passed on to the
-    whole group as SIGINT (then SIGTERM after STOP_GRACE_S), so that every cell ends its runs KILLED, not stuck.
-    Where the cells run in joblib's worker processes, the launcher's own process ignores SIGINT: joblib would
-    otherwise kill its workers at once, before their cells record the interrupt."""
-    child = subprocess.Popen(
-        command,
-        start_new_session=True,
-        preexec_fn=_ignore_interrupts if cells_in_workers else None,
-        env={**(env or os.environ), "PYTHONSAFEPATH": "1"},  # cells import the wavelander this process runs
-    )
-    try:
-        return child.wait()
-    except BaseException:
-        for sent in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
-            with contextlib.suppress(ProcessLookupError):
-                os.killpg(child.pid, sent)
-            try:
-                child.wait(timeout=STOP_GRACE_S)
-                break
-            except subprocess.TimeoutExpired:
-                continue
-        raise
+    run_children(command, jobs_in_workers=settings.launcher == "joblib", env=env)

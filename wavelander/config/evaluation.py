@@ -92,6 +92,13 @@ class EvalConfig:
     the others are stopped and the run ends with the resume line, its finished episodes kept."""
     traces: int = bounded(0, ge=0)
     """Write per-step traces of the first K seeds and the policy-behaviour figure."""
+    shards: int = bounded(1, ge=1)
+    """Jobs the paired seeds are split over (contiguous blocks of seeds), each writing its episodes into this run's
+    folder; the summary, table and figures are made once, after every shard has finished. 1: no jobs, this
+    process flies every episode. Results do not depend on it."""
+    launcher: str = "joblib"
+    """Hydra launcher the shards run through: joblib (processes on this machine), submitit_local (local jobs
+    through submitit) or submitit_slurm (a SLURM cluster)."""
     constant: ConstantStrategyConfig = field(default_factory=ConstantStrategyConfig)
     """Parameters of the `constant` strategy."""
     wait_calm: WaitCalmConfig = field(default_factory=WaitCalmConfig)
@@ -113,4 +120,23 @@ class EvalConfig:
             return ["init_height_min", "init_height_max"], "init_height_min must not exceed init_height_max"
         if self.init_offset_min > self.init_offset_max:
             return ["init_offset_min", "init_offset_max"], "init_offset_min must not exceed init_offset_max"
+        if self.launcher not in SHARD_LAUNCHERS:
+            return ["launcher"], f"'{self.launcher}' is not one of {', '.join(SHARD_LAUNCHERS)}"
+        if self.shards > self.seeds:
+            return ["shards", "seeds"], f"{self.shards} shards for {self.seeds} paired seeds leave a shard with none"
         return None
+
+
+SHARD_LAUNCHERS = ("joblib", "submitit_local", "submitit_slurm")
+"""Hydra launchers a sharded evaluation can use."""
+
+
+@dataclass
+class ShardJobConfig:
+    """One launched job of a sharded evaluation (the Hydra app wavelander.stages.eval_shard_app); set by the
+    evaluation that launches it, not by users."""
+
+    run_dir: str = ""
+    """The evaluation's run folder, which holds the shards' plan (shards/jobs.json)."""
+    index: int = 0
+    """Which shard of that plan this job flies."""

@@ -13,7 +13,7 @@ from __future__ import annotations
 import csv
 import os
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from pathlib import Path
 from typing import Any
 
@@ -45,10 +45,11 @@ def run_grid(
     console: Any = None,
     done: list[dict] | None = None,
     policy: ExportedPolicy | None = None,
+    only: Collection[tuple[str, str, str, int]] | None = None,
 ) -> tuple[list[dict], list[Trace], float]:
-    """Run every episode of the grid but those in `done` (rows of a resumed run), appending rows to
-    out_dir/episodes.csv as they finish; the strategies that need a policy fly `policy` (loaded from eval.policy
-    when not given).
+    """Run every episode of the grid but those in `done` (rows of a resumed run), or only the episodes `only`
+    names (vehicle, wave, strategy, seed: a shard's), appending rows to out_dir/episodes.csv as they finish; the
+    strategies that need a policy fly `policy` (loaded from eval.policy when not given).
 
     Returns the rows (sorted, as episodes.csv holds them), the traces of the first eval.traces seeds, and the wall
     time in seconds.
@@ -72,6 +73,7 @@ def run_grid(
             for s in e.strategies
             for i in range(e.seeds)
             if (vehicle_cfg.name, w.name, s, i) not in skipped
+            and (only is None or (vehicle_cfg.name, w.name, s, i) in only)
         ]
         size = e.batch_size or max(len(specs), 1)
         units += [(vehicle_cfg, specs[k : k + size]) for k in range(0, len(specs), size)]

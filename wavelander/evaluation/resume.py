@@ -25,7 +25,7 @@ from wavelander.config import RootConfig
 from wavelander.config.vehicle import VehicleConfig
 from wavelander.config.wave import WaveConfig
 from wavelander.errors import ConfigError
-from wavelander.evaluation import episodes
+from wavelander.evaluation import episodes, shards
 from wavelander.runtime.run_context import flatten
 
 PLAN_FILE = "eval_plan.json"
@@ -33,9 +33,9 @@ PLAN_FILE = "eval_plan.json"
 PLACEMENT = ("output_dir", "tracking", "run_name", "resume", "ablation", "tune")
 """Top-level keys left out of the plan: where a run is written and logged, and how a sweep or study that runs it is
 run."""
-HOW = ("threads", "batch_size", "compact_fraction", "traces", "worker_timeout_s")
+HOW = ("threads", "batch_size", "compact_fraction", "traces", "worker_timeout_s", "shards", "launcher")
 """eval.* keys left out of the plan: how fast episodes run and what is recorded beside them, not their results
-(the batch-size, compaction and thread invariance is tested)."""
+(the batch-size, compaction, thread and shard invariance is tested)."""
 TRAINING_HOW = ("torch_threads",)
 """ppo.* keys left out of the plan: how fast a policy trains (an ablation cell sets them per launcher)."""
 
@@ -56,6 +56,12 @@ def eval_plan(config: RootConfig, vehicles: list[VehicleConfig], waves: list[Wav
         "waves": {w.name: dataclasses.asdict(w) for w in waves},
     }
     return json.loads(json.dumps(flatten(resolved), default=str))
+
+
+def expected_episodes(config: RootConfig, vehicles: list[VehicleConfig], waves: list[WaveConfig]) -> set[tuple]:
+    """Every episode the plan flies, as (vehicle, wave, strategy, seed)."""
+    e = config.eval
+    return {(v.name, w.name, s, i) for v in vehicles for w in waves for s in e.strategies for i in range(e.seeds)}
 
 
 def identity(plan: Mapping[str, Any]) -> str:
@@ -110,35 +116,48 @@ def check_same_plan(folder: Path, plan: Mapping[str, Any]) -> None:
 def finished_rows(
     folder: Path, plan: Mapping[str, Any], expected: Collection[tuple[str, str, str, int]]
 ) -> tuple[list[dict[str, Any]], list[str]]:
-    """The episodes in folder/episodes.csv that the plan expects (keys vehicle, wave, strategy, seed), once its
-    plan is checked to be this one, and a description of each row dropped for lying outside it; a last line an
-    interrupt cut short is dropped too (that episode runs again). An episode listed twice is an error: which of
-    the two is the result cannot be told."""
+    """The episodes in folder/episodes.csv, and in the files of shards that have ended (wavelander.evaluation.shards),
+    that the plan expects (keys vehicle, wave, strategy, seed), once its plan is checked to be this one, and a
+    description of each row dropped for lying outside it; a last line an interrupt cut short is dropped too (that
+    episode runs again). An episode listed twice with different results is an error: which of the two is the result
+    cannot be told (the same row in a shard's file and in episodes.csv is a merge an interrupt cut short)."""
     check_same_plan(folder, plan)
-    path = folder / episodes.FILE
-    if not path.is_file():
-        return [], []
     rows: dict[tuple[str, str, str, int], dict[str, Any]] = {}
-    lines: dict[tuple[str, str, str, int], int] = {}
+    seen: dict[tuple[str, str, str, int], tuple[str, int, dict[str, str]]] = {}
     dropped = []
-    for number, line in episodes.read_lines(path):
-        try:
-            row = episodes.parse_row(line)
-        except (KeyError, TypeError, ValueError):
-            raise ConfigError(
-                f"resume={folder}: line {number} of episodes.csv is not an episode row",
-                fix="drop resume= to start a new run (the folder is left as it is)",
-            ) from None
-        key = episodes.key(row)
-        if key in lines:
-            raise ConfigError(
-                f"resume={folder}: lines {lines[key]} and {number} of episodes.csv are both episode "
-                f"{'/'.join(map(str, key))}",
-                fix="delete the line that is not the result, or drop resume= to start a new run",
-            )
-        lines[key] = number
-        if key in expected:
-            rows[key] = row
-        else:
-            dropped.append(f"line {number} ({'/'.join(map(str, key))})")
+    for path in [folder / episodes.FILE, *shards.row_files(folder)]:
+        if not path.is_file():
+            continue
+        name = str(path.relative_to(folder))
+        for number, line in episodes.read_lines(path):
+            try:
+                row = episodes.parse_row(line)
+            except (KeyError, TypeError, ValueError):
+                raise ConfigError(
+                    f"resume={folder}: line {number} of {name} is not an episode row",
+                    fix="drop resume= to start a new run (the folder is left as it is)",
+                ) from None
+            key = episodes.key(row)
+            if key in seen:
+                where, first, text = seen[key]
+                if where == name or text != line:
+                    lines = (
+                        f"lines {first} and {number} of {name}"
+                        if where == name
+                        else (f"line {first} of {where} and line {number} of {name}")
+                    )
+                    raise ConfigError(
+                        f"resume={folder}: {lines} are both episode {'/'.join(map(str, key))}",
+                        fix="delete the line that is not the result, or drop resume= to start a new run",
+                    )
+                continue
+            seen[key] = (name, number, line)
+            if key in expected:
+                rows[key] = row
+            else:
+                dropped.append(
+                    f"line {number} of {name} ({'/'.join(map(str, key))})"
+                    if name != episodes.FILE
+                    else f"line {number} ({'/'.join(map(str, key))})"
+                )
     return list(rows.values()), dropped

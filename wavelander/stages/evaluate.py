@@ -11,15 +11,14 @@ from pathlib import Path
 from wavelander import atomic
 from wavelander.config import RootConfig
 from wavelander.config.presets import cell_configs
-from wavelander.config.vehicle import VehicleConfig
-from wavelander.config.wave import WaveConfig
-from wavelander.evaluation import figures, resume
+from wavelander.evaluation import figures, resume, shards
 from wavelander.evaluation.grid import run_grid, summarise, table_markdown, write_traces
 from wavelander.evaluation.strategies import STRATEGIES
 from wavelander.evaluation.workers import WorkerLost
 from wavelander.landing.policy import ExportedPolicy, PolicyChoice, choose_policy, load_policy
 from wavelander.runtime.run_context import RunContext
 from wavelander.runtime.terminal import print_markdown
+from wavelander.stages.eval_shards import ShardsUnfinished, run_sharded
 
 
 def _chosen(config: RootConfig, run_dir: Path) -> tuple[RootConfig, PolicyChoice | None]:
@@ -44,14 +43,9 @@ def resume_dir(config: RootConfig, overrides: list[str]) -> Path:
     folder = Path(str(config.resume))
     config, _ = _chosen(config, folder)
     vehicles, waves = cell_configs(config, overrides)
-    resume.finished_rows(folder, resume.eval_plan(config, vehicles, waves), _expected(config, vehicles, waves))
+    plan = resume.eval_plan(config, vehicles, waves)
+    resume.finished_rows(folder, plan, resume.expected_episodes(config, vehicles, waves))
     return folder
-
-
-def _expected(config: RootConfig, vehicles: list[VehicleConfig], waves: list[WaveConfig]) -> set[tuple]:
-    """Every episode the plan flies, as (vehicle, wave, strategy, seed)."""
-    e = config.eval
-    return {(v.name, w.name, s, i) for v in vehicles for w in waves for s in e.strategies for i in range(e.seeds)}
 
 
 def _sim_seconds(rows: list[dict], config: RootConfig) -> float:
@@ -82,10 +76,10 @@ def run(config: RootConfig, ctx: RunContext, policy: ExportedPolicy | None = Non
     vehicles, waves = cell_configs(config, list(getattr(ctx, "overrides", [])))
     out = Path(ctx.run_dir)
     plan = resume.eval_plan(config, vehicles, waves)
+    expected = resume.expected_episodes(config, vehicles, waves)
     done: list[dict] = []
     if config.resume:
         # traced seeds fly again: their per-step traces were not kept
-        expected = _expected(config, vehicles, waves)
         kept, dropped = resume.finished_rows(Path(config.resume), plan, expected)
         if dropped:
             listed = ", ".join(dropped[:3]) + (f" and {len(dropped) - 3} more" if len(dropped) > 3 else "")
@@ -99,14 +93,18 @@ def run(config: RootConfig, ctx: RunContext, policy: ExportedPolicy | None = Non
         ctx.set_tags({"resumed_from": str(Path(config.resume).resolve())})
     resume.write_plan(out, plan)
     try:
-        rows, traces, wall = run_grid(config, vehicles, waves, out, ctx.console, done, loaded)
-    except WorkerLost as error:
+        if config.eval.shards > 1:
+            rows, traces, wall = run_sharded(config, out, ctx, done, plan, expected)
+        else:
+            rows, traces, wall = run_grid(config, vehicles, waves, out, ctx.console, done, loaded)
+    except (WorkerLost, ShardsUnfinished) as error:
         flew = [f"eval.policy={policy_file}"] if policy_file else []
         error.fix = (
             f"the episodes finished so far are kept in {out}/episodes.csv; fly only the others with: "
             + shlex.join(["wavelander", "eval", f"resume={out}", *flew])
         )
         raise
+    shards.clear(out)  # their rows are in episodes.csv now
     wave_names = [w.name for w in waves]
     vehicle_names = [v.name for v in vehicles]
     cells = summarise(rows, config)
