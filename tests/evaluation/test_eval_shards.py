@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import csv
 import json
+import shlex
 import shutil
 from pathlib import Path
 
@@ -13,6 +14,9 @@ import pytest
 from helpers.eval_plans import small_grid
 from typer.testing import CliRunner
 from wavelander.cli.main import app
+
+import wavelander.stages.eval_shards as eval_shards
+from wavelander.evaluation import shards
 
 TIMING = ("wall_s", "sim_s_per_wall_s")
 """summary.json keys that measure the machine, not the grid."""
@@ -35,16 +39,16 @@ def _outputs(folder: Path) -> dict[str, object]:
 
 
 @pytest.fixture(scope="module")
-def runs(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path, Path]:
-    """The small grid once in one process and once in 2 submitit_local shards; (tmp folder, one, sharded)."""
+def runs(tmp_path_factory: pytest.TempPathFactory) -> tuple[list[str], Path, Path]:
+    """The small grid once in one process and once in 2 submitit_local shards; (its overrides, one, sharded)."""
     tmp_path = tmp_path_factory.mktemp("shards")
     plan = small_grid(tmp_path)
     one = _run(plan, "one", tmp_path)
     sharded = _run(plan, "sharded", tmp_path, "--shards", "2", "--launcher", "submitit_local")
-    return tmp_path, one, sharded
+    return plan, one, sharded
 
 
-def test_two_submitit_local_shards_write_what_one_process_writes(runs: tuple[Path, Path, Path]) -> None:
+def test_two_submitit_local_shards_write_what_one_process_writes(runs: tuple[list[str], Path, Path]) -> None:
     _, one, sharded = runs
     assert _outputs(sharded) == _outputs(one)
     assert (sharded / "theta_td_cdf.png").is_file() and (sharded / "theta_td_bins.png").is_file()
@@ -54,7 +58,7 @@ def test_two_submitit_local_shards_write_what_one_process_writes(runs: tuple[Pat
 
 
 def test_a_killed_shards_episodes_and_the_rest_are_finished_by_resume(
-    runs: tuple[Path, Path, Path], tmp_path: Path
+    runs: tuple[list[str], Path, Path], tmp_path: Path
 ) -> None:
     """The state a killed sharded run leaves: some rows merged, one shard's rows in its own file, others never
     flown. resume= keeps both and flies the rest (here in this process: eval.shards=1 beside resume=)."""
@@ -72,7 +76,9 @@ def test_a_killed_shards_episodes_and_the_rest_are_finished_by_resume(
     assert _outputs(sharded) == _outputs(one)
 
 
-def test_a_shard_row_that_differs_from_episodes_csv_is_refused(runs: tuple[Path, Path, Path], tmp_path: Path) -> None:
+def test_a_shard_row_that_differs_from_episodes_csv_is_refused(
+    runs: tuple[list[str], Path, Path], tmp_path: Path
+) -> None:
     sharded = shutil.copytree(runs[2], tmp_path / "differs")
     with open(sharded / "episodes.csv", newline="") as handle:
         first = next(csv.DictReader(handle))
@@ -87,6 +93,37 @@ def test_a_shard_row_that_differs_from_episodes_csv_is_refused(runs: tuple[Path,
     (line,) = result.stderr.strip().splitlines()
     assert "line 2 of episodes.csv and line 2 of shards/shard-0/episodes.csv are both episode" in line
     assert "; fix: delete the line that is not the result" in line
+
+
+def test_a_failed_shard_ends_the_run_with_the_resume_line_and_resume_finishes_it(
+    runs: tuple[list[str], Path, Path], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Shard 0 flies (in this process), shard 1 fails before flying anything, as a killed job would."""
+    plan, one, _ = runs
+
+    def shard_1_fails(command: list[str], **_: object) -> int:
+        run_dir = Path(next(a for a in command if a.startswith("run_dir=")).split("=", 1)[1].strip("'"))
+        eval_shards.run_shard(run_dir, 0)
+        failed = shards.shard_dir(run_dir, 1)
+        failed.mkdir()
+        (failed / shards.ERROR).write_text("killed\n")
+        return 1
+
+    with monkeypatch.context() as patch:
+        patch.setattr(eval_shards, "run_children", shard_1_fails)
+        result = CliRunner().invoke(app, ["eval", *plan, f"output_dir={tmp_path}", "run_name=failed", "--shards", "2"])
+    assert result.exit_code == 1, result.output
+    assert "launching 2 shard(s) over 3 seed(s) with the joblib launcher" in result.stderr
+    line = result.stderr.strip().splitlines()[-1]
+    assert line.startswith("error: ")
+    (folder,) = (tmp_path / "evaluate").glob("*-failed")
+    assert f"4 of 6 episodes were not flown by the shards (see {folder}/shards/shard-1/error.txt)" in line
+    command = shlex.split(line.split("fly only the others with: ", 1)[1])
+    assert command[:3] == ["wavelander", "eval", f"resume={folder}"]
+    resumed = CliRunner().invoke(app, [*command[1:], "eval.shards=1"])
+    assert resumed.exit_code == 0, resumed.output
+    assert "2 of 6 episodes kept" in resumed.output
+    assert _outputs(folder) == _outputs(one)
 
 
 @pytest.mark.parametrize(
