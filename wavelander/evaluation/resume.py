@@ -14,7 +14,7 @@ import dataclasses
 import hashlib
 import json
 import shlex
-from collections.abc import Collection, Mapping
+from collections.abc import Collection, Iterator, Mapping
 from pathlib import Path
 from typing import Any, cast
 
@@ -113,6 +113,20 @@ def check_same_plan(folder: Path, plan: Mapping[str, Any]) -> None:
     )
 
 
+def _read_rows(folder: Path, path: Path) -> Iterator[tuple[str, int, dict[str, str], dict[str, Any]]]:
+    """(file name in folder, line number, raw row, row) of every whole line of an episodes file."""
+    name = str(path.relative_to(folder))
+    for number, line in episodes.read_lines(path):
+        try:
+            row = episodes.parse_row(line)
+        except (KeyError, TypeError, ValueError):
+            raise ConfigError(
+                f"resume={folder}: line {number} of {name} is not an episode row",
+                fix="drop resume= to start a new run (the folder is left as it is)",
+            ) from None
+        yield name, number, line, row
+
+
 def finished_rows(
     folder: Path, plan: Mapping[str, Any], expected: Collection[tuple[str, str, str, int]]
 ) -> tuple[list[dict[str, Any]], list[str]]:
@@ -125,39 +139,28 @@ def finished_rows(
     rows: dict[tuple[str, str, str, int], dict[str, Any]] = {}
     seen: dict[tuple[str, str, str, int], tuple[str, int, dict[str, str]]] = {}
     dropped = []
-    for path in [folder / episodes.FILE, *shards.row_files(folder)]:
-        if not path.is_file():
-            continue
-        name = str(path.relative_to(folder))
-        for number, line in episodes.read_lines(path):
-            try:
-                row = episodes.parse_row(line)
-            except (KeyError, TypeError, ValueError):
-                raise ConfigError(
-                    f"resume={folder}: line {number} of {name} is not an episode row",
-                    fix="drop resume= to start a new run (the folder is left as it is)",
-                ) from None
-            key = episodes.key(row)
-            if key in seen:
-                where, first, text = seen[key]
-                if where == name or text != line:
-                    lines = (
-                        f"lines {first} and {number} of {name}"
-                        if where == name
-                        else (f"line {first} of {where} and line {number} of {name}")
-                    )
-                    raise ConfigError(
-                        f"resume={folder}: {lines} are both episode {'/'.join(map(str, key))}",
-                        fix="delete the line that is not the result, or drop resume= to start a new run",
-                    )
-                continue
-            seen[key] = (name, number, line)
-            if key in expected:
-                rows[key] = row
-            else:
-                dropped.append(
-                    f"line {number} of {name} ({'/'.join(map(str, key))})"
-                    if name != episodes.FILE
-                    else f"line {number} ({'/'.join(map(str, key))})"
+    files = [path for path in [folder / episodes.FILE, *shards.row_files(folder)] if path.is_file()]
+    for name, number, line, row in (item for path in files for item in _read_rows(folder, path)):
+        key = episodes.key(row)
+        episode = "/".join(map(str, key))
+        if key in seen:
+            where, first, text = seen[key]
+            if where == name or text != line:
+                lines = (
+                    f"lines {first} and {number} of {name}"
+                    if where == name
+                    else f"line {first} of {where} and line {number} of {name}"
                 )
+                raise ConfigError(
+                    f"resume={folder}: {lines} are both episode {episode}",
+                    fix="delete the line that is not the result, or drop resume= to start a new run",
+                )
+            continue
+        seen[key] = (name, number, line)
+        if key in expected:
+            rows[key] = row
+        else:
+            dropped.append(
+                f"line {number} ({episode})" if name == episodes.FILE else f"line {number} of {name} ({episode})"
+            )
     return list(rows.values()), dropped
