@@ -13,7 +13,7 @@ import pytest
 from helpers.installed import install_non_editable
 
 import wavelander
-from wavelander.ablation.launch import run_children
+from wavelander.runtime.launcher import run_children
 
 ROOT = Path(__file__).resolve().parents[2]
 PROBE = (
