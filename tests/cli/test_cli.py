@@ -40,7 +40,7 @@ def test_dry_run_prints_the_composed_config_and_does_no_work(tmp_path: Path) -> 
 @pytest.mark.parametrize(
     ("args", "expected"),
     [
-        (["eval", "vehicle=nope"], "choose one of vehicle: cf2, x2"),
+        (["eval", "vehicle=nope"], "choose one of vehicle: cf2, cf2_realistic, x2, x2_realistic"),
         (["eval", "reward.sigma_theta=abc"], "reward.sigma_theta"),
         (["eval", "wave.tilt_bound_deg=120"], "wave.tilt_bound_deg"),
         (["eval", "wave.freq_min_hz=3"], "wave.freq_min_hz"),

@@ -12,8 +12,8 @@ import pytest
 @pytest.mark.parametrize(
     ("words", "current", "expected"),
     [
-        ("wavelander train vehicle = c", 4, ["cf2"]),
-        ("wavelander train vehicle = ", 4, ["cf2", "x2"]),
+        ("wavelander train vehicle = c", 4, ["cf2", "cf2_realistic"]),
+        ("wavelander train vehicle = ", 4, ["cf2", "cf2_realistic", "x2", "x2_realistic"]),
         ("wavelander eval wave = 6", 4, ["60deg"]),
     ],
 )

@@ -67,8 +67,8 @@ def test_the_ending_step_reports_the_last_observation_not_the_next_episodes_firs
 def test_overrides_go_through_the_same_hydra_groups_and_bad_ones_are_one_line_errors() -> None:
     envs = gymnasium.make_vec(wavelander.gym.ENV_ID, num_envs=2, overrides=["wave=60deg", "vehicle=x2"])
     assert envs.unwrapped.config.wave.name == "60deg" and envs.unwrapped.config.vehicle.name == "x2"
-    with pytest.raises(ConfigError, match="unknown wave option '70deg'"):
-        gymnasium.make_vec(wavelander.gym.ENV_ID, num_envs=2, overrides=["wave=70deg"])
+    with pytest.raises(ConfigError, match="unknown wave option '80deg'"):
+        gymnasium.make_vec(wavelander.gym.ENV_ID, num_envs=2, overrides=["wave=80deg"])
 
 
 def test_make_gives_a_single_env_that_passes_gymnasiums_checker() -> None:
