@@ -18,7 +18,7 @@ from wavelander.cli.main import app
 import wavelander.stages.eval_shards as eval_shards
 from wavelander.evaluation import shards
 
-TIMING = ("wall_s", "sim_s_per_wall_s")
+TIMING = ("wall_s", "wall_s_this_run", "sim_s_per_wall_s")
 """summary.json keys that measure the machine, not the grid."""
 
 
@@ -111,7 +111,8 @@ def test_a_failed_shard_ends_the_run_with_the_resume_line_and_resume_finishes_it
 
     with monkeypatch.context() as patch:
         patch.setattr(eval_shards, "run_children", shard_1_fails)
-        result = CliRunner().invoke(app, ["eval", *plan, f"output_dir={tmp_path}", "run_name=failed", "--shards", "2"])
+        here = [o for o in plan if not o.startswith("output_dir=")] + [f"output_dir={tmp_path}"]
+        result = CliRunner().invoke(app, ["eval", *here, "run_name=failed", "--shards", "2"])
     assert result.exit_code == 1, result.output
     assert "launching 2 shard(s) over 3 seed(s) with the joblib launcher" in result.stderr
     line = result.stderr.strip().splitlines()[-1]

@@ -32,7 +32,8 @@ def test_a_resumed_eval_continues_its_mlflow_run(tmp_path: Path) -> None:
     assert first.exit_code == 0, first.output
     (folder,) = (tmp_path / "evaluate").glob("*-once")
     recorded = json.loads((folder / RUN_FILE).read_text())["run_id"]
-    again = CliRunner().invoke(app, ["eval", *plan, "eval.threads=2", f"resume={folder}"])
+    other = [o for o in plan if o != "eval.threads=1"]
+    again = CliRunner().invoke(app, ["eval", *other, "eval.threads=2", f"resume={folder}"])
     assert again.exit_code == 0, again.output
     client = MlflowClient(tracking_uri=store)
     runs = client.search_runs([e.experiment_id for e in client.search_experiments()])

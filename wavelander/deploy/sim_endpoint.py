@@ -19,7 +19,6 @@ import itertools
 import threading
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -34,6 +33,7 @@ from wavelander.deploy.autopilot_faces import (
     face,
     mavlink,
 )
+from wavelander.deploy.endpoint_report import EndpointReport
 from wavelander.deploy.frames import (
     enu_to_ned,
     flu_to_frd,
@@ -57,35 +57,6 @@ PHYSICS_SLICE_S = 0.02
 time rather than the link going silent (a client drops a system after 3 s without a HEARTBEAT)."""
 STATUSTEXT_REPEAT_S = 1.0
 """The same STATUSTEXT goes out at most once per this long (a rejected 20 Hz stream would flood the link)."""
-
-
-@dataclass
-class EndpointReport:
-    """What the endpoint saw: setpoints, commands, the vehicle's path and its touchdown."""
-
-    setpoints_accepted: int = 0
-    setpoints_rejected: int = 0
-    """Setpoints the autopilot could not use (mask, frame) or the endpoint does not fly (see `problems`)."""
-    setpoints_nonfinite: int = 0
-    """NaN or infinite velocities, refused (and counted in setpoints_rejected) as an autopilot refuses them."""
-    setpoints_ignored: int = 0
-    """Usable setpoints outside GUIDED, which ArduCopter drops (PX4 counts them as its offboard stream)."""
-    descent_setpoints: int = 0
-    commands: list[tuple[int, int]] = field(default_factory=list)
-    """(command, MAV_RESULT) of every COMMAND_LONG / COMMAND_INT answered."""
-    commands_nonfinite: int = 0
-    """Commands with an infinite parameter, refused with MAV_RESULT_DENIED (a NaN parameter means "unused")."""
-    problems: list[str] = field(default_factory=list)
-    """Every distinct STATUSTEXT sent (rejected setpoints, refused disarms, failsafes)."""
-    holds: int = 0
-    """Physics steps flown on the hold fallback (no valid setpoint, or not in the offboard mode)."""
-    client_at: float | None = None
-    """Seconds from the endpoint's start to the client's first message (the clock's zero)."""
-    disarmed_by: str | None = None
-    """'client' or 'autopilot' (its auto-disarm after touchdown), once disarmed after touchdown."""
-    touchdown: dict | None = None
-    track: list[tuple[float, float, float]] = field(default_factory=list)
-    """(time, gear height above the pad, commanded vertical velocity ENU) at 10 Hz."""
 
 
 class MavlinkEndpoint:

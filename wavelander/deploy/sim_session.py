@@ -9,8 +9,9 @@ from typing import Any
 
 from wavelander import atomic
 from wavelander.config import RootConfig
+from wavelander.deploy.endpoint_report import EndpointReport
 from wavelander.deploy.plant import CascadePlant, Plant
-from wavelander.deploy.sim_endpoint import EndpointReport, MavlinkEndpoint
+from wavelander.deploy.sim_endpoint import MavlinkEndpoint
 
 
 class RenderedTag:
