@@ -4,26 +4,15 @@ and goes on serving: one such message used to end the endpoint (OverflowError ro
 from __future__ import annotations
 
 import math
-import socket
-import threading
 from pathlib import Path
 
 import pytest
 
 pytest.importorskip("pymavlink")
 
-from wavelander.config import compose
-from wavelander.config.deploy import DeployConfig
-from wavelander.deploy.mavlink import open_connection
-from wavelander.deploy.sim_session import build_endpoint
+from helpers.endpoint import serving_endpoint
 
 SET_MESSAGE_INTERVAL, DO_SET_MODE, DENIED, ACCEPTED = 511, 176, 2, 0
-
-
-def _free_port() -> int:
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def _ack(client, command: int) -> int:
@@ -33,17 +22,7 @@ def _ack(client, command: int) -> int:
 
 
 def test_an_infinite_command_parameter_is_refused_counted_and_the_endpoint_lives(tmp_path: Path) -> None:
-    config = compose(["wave.tilt_bound_deg=2", "wave.heave_bound_m=0.02", f"output_dir={tmp_path}"])
-    config.deploy = DeployConfig()
-    port = _free_port()
-    config.deploy.sim.connect = f"udpout:127.0.0.1:{port}"
-    config.deploy.sim.duration_s = 2.0
-    endpoint = build_endpoint(config)
-    holder = {}
-    thread = threading.Thread(target=lambda: holder.update(report=endpoint.serve()), daemon=True)
-    client = open_connection(f"udpin:127.0.0.1:{port}", 1, 191)
-    thread.start()
-    assert client.recv_match(type="HEARTBEAT", blocking=True, timeout=3.0) is not None
+    client, thread, holder = serving_endpoint(tmp_path)
     client.mav.command_long_send(1, 1, SET_MESSAGE_INTERVAL, 0, 33, math.inf, 0, 0, 0, 0, 0)
     assert _ack(client, SET_MESSAGE_INTERVAL) == DENIED
     client.mav.command_int_send(1, 1, 0, SET_MESSAGE_INTERVAL, 0, 0, -math.inf, 1e6, 0, 0, 0, 0, 0)

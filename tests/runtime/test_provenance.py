@@ -32,8 +32,9 @@ def test_the_source_tree_records_its_commit() -> None:
 def test_an_installed_package_inside_another_repository_records_an_unknown_commit(tmp_path: Path) -> None:
     subprocess.run(["git", "init", "-q", str(tmp_path)], check=True)
     site = tmp_path / "venv" / "site-packages"
-    package = Path(wavelander.__file__).parent  # a copy of the package outside any work tree, as pip installs it
-    shutil.copytree(package, site / "wavelander", ignore=shutil.ignore_patterns("policies", "__pycache__"))
+    package = Path(wavelander.__file__).parent  # a copy of the package outside any work tree, as pip installs it,
+    ignored = shutil.ignore_patterns("policies", "__pycache__", "build_commit.json")  # but with no build record
+    shutil.copytree(package, site / "wavelander", ignore=ignored)
     out = subprocess.run([sys.executable, "-c", PROBE, str(site)], capture_output=True, text=True, check=True)
     origin = json.loads(out.stdout)
     assert origin["git_commit"].startswith("unknown (installed wavelander ") and origin["git_dirty"] is None
