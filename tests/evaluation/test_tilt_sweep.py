@@ -30,3 +30,8 @@ def test_the_tilt_sweep_flies_every_bound_and_draws_success_against_it(tmp_path:
     summary = json.loads((run / "summary.json").read_text())
     assert len(summary["cells"]) == 7 and summary["waves"][-1] == "70deg"
     assert (run / "tilt_sweep.png").stat().st_size > 10_000
+    header = (run / "episodes.csv").read_text().splitlines()[0].split(",")
+    assert {"touchdown_normal_speed", "touchdown_tangential_speed", "lateral_offset", "tipped_over"} <= set(header)
+    table = (run / "table.md").read_text()
+    assert "| Time to land (s) | Normal speed (m/s) | Tangential speed (m/s) | Lateral offset (m) |" in table
+    assert "| Constant descent (CF2) | 70deg | 1/1 |" in table
