@@ -320,7 +320,7 @@ def _control_tick(
     obs, batch.previous_tilt = build_observation(h, hdot, pad.quat, batch.previous_tilt, config.control_dt)
     obs = batch.channel(tick, obs + batch.noise[:, tick])
     offset = np.hypot(*(position[:, :2] - pad.position[:, :2]).T)
-    speed = np.hypot(*(velocity[:, :2] - pad.velocity[:, :2]).T)
+    speed = np.hypot(*(velocity[:, :2] - pad.horizontal_velocity).T)
     aligned = (offset <= e.align_radius_m) & (speed <= e.align_speed_mps)
     batch.aligned_ticks = np.where(aligned, batch.aligned_ticks + 1, 0)
     engage = ~batch.engaged & ~batch.done & (batch.aligned_ticks > hold_ticks)

@@ -32,10 +32,24 @@ class PadFrame:
     """[B, 3, 3] pad-to-world rotation."""
     heave_rate: np.ndarray
     """[B] vertical velocity of the pad in m/s."""
-    velocity: np.ndarray
-    """[B, 3] world velocity of the pad centre (its deck drift, its heave rate), m/s."""
-    angular_velocity: np.ndarray
-    """[B, 3] world angular velocity of the pad, rad/s."""
+    horizontal_velocity: np.ndarray
+    """[B, 2] world velocity of the pad in the horizontal plane (its deck drift), m/s."""
+    pose: np.ndarray
+    """[B, 3] heave, roll, pitch, from which the frame was made."""
+    rate: np.ndarray
+    """[B, 3] their rates."""
+
+    @property
+    def velocity(self) -> np.ndarray:
+        """[B, 3] world velocity of the pad centre (its deck drift, its heave rate), m/s."""
+        return np.concatenate([self.horizontal_velocity, self.rate[:, :1]], axis=1)
+
+    @property
+    def angular_velocity(self) -> np.ndarray:
+        """[B, 3] world angular velocity of the pad, rad/s: with R = Ry(pitch) Rx(roll), it is
+        pitch_rate e_y + roll_rate Ry(pitch) e_x. Derived when read (at touchdown), not every physics step."""
+        pitch, roll_rate, pitch_rate = self.pose[:, 2], self.rate[:, 1], self.rate[:, 2]
+        return np.stack([roll_rate * np.cos(pitch), pitch_rate, -roll_rate * np.sin(pitch)], axis=1)
 
     def point_velocity(self, point: np.ndarray) -> np.ndarray:
         """World velocity [B, 3] of the pad's material point at world positions point [B, 3]."""
@@ -44,23 +58,17 @@ class PadFrame:
 
 def pad_frame(pose: np.ndarray, rate: np.ndarray, pad_xy: np.ndarray, pad_vxy: np.ndarray | None = None) -> PadFrame:
     """The pad frame from a platform pose and rate [B, 3] (heave, roll, pitch) and its horizontal position and
-    velocity [B, 2] (a still deck where no velocity is given).
-
-    With R = Ry(pitch) Rx(roll), the world angular velocity is pitch_rate e_y + roll_rate Ry(pitch) e_x.
-    """
+    velocity [B, 2] (a still deck where no velocity is given)."""
     quat = quat_from_roll_pitch(pose[:, 1], pose[:, 2])
     position = np.concatenate([pad_xy, pose[:, :1]], axis=1)
-    horizontal = np.zeros_like(pad_xy) if pad_vxy is None else pad_vxy
-    velocity = np.concatenate([horizontal, rate[:, :1]], axis=1)
-    pitch, roll_rate, pitch_rate = pose[:, 2], rate[:, 1], rate[:, 2]
-    spin = np.stack([roll_rate * np.cos(pitch), pitch_rate, -roll_rate * np.sin(pitch)], axis=1)
     return PadFrame(
         position=position,
         quat=quat,
         rotation=quat_to_mat(quat),
         heave_rate=rate[:, 0],
-        velocity=velocity,
-        angular_velocity=spin,
+        horizontal_velocity=np.zeros_like(pad_xy) if pad_vxy is None else pad_vxy,
+        pose=pose,
+        rate=rate,
     )
 
 
