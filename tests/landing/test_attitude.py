@@ -12,7 +12,7 @@ from wavelander.landing.attitude import (
     roll_pitch_from_quat,
     tilt_from_quat,
 )
-from wavelander.landing.observation import build_observation
+from wavelander.landing.observation import OBSERVATIONS, build_observation, observation_size, pad_angles
 
 
 def test_roll_pitch_round_trip_through_the_papers_formulas() -> None:
@@ -38,9 +38,27 @@ def test_observation_is_identical_from_numpy_and_torch() -> None:
     rng = np.random.default_rng(1)
     h, hdot = rng.uniform(0, 2, 8), rng.uniform(-0.5, 0.5, 8)
     quat = quat_from_roll_pitch(rng.uniform(-0.5, 0.5, 8), rng.uniform(-0.5, 0.5, 8))
-    previous = rng.uniform(0, 0.5, 8)
-    obs_np, tilt_np = build_observation(h, hdot, quat, previous, 0.02)
-    obs_t, _ = build_observation(*(torch.as_tensor(x) for x in (h, hdot, quat, previous)), 0.02)
-    np.testing.assert_allclose(obs_t.numpy(), obs_np, atol=1e-12)
-    np.testing.assert_allclose(obs_np[:, 3], (tilt_np - previous) / 0.02, atol=1e-9)
-    assert obs_np.shape == (8, 4)
+    previous = pad_angles(quat_from_roll_pitch(rng.uniform(-0.5, 0.5, 8), rng.uniform(-0.5, 0.5, 8)))
+    for kind in OBSERVATIONS:
+        obs_np, angles_np = build_observation(h, hdot, quat, previous, 0.02, kind)
+        obs_t, _ = build_observation(*(torch.as_tensor(x) for x in (h, hdot, quat, previous)), 0.02, kind)
+        np.testing.assert_allclose(obs_t.numpy(), obs_np, atol=1e-12)
+        np.testing.assert_allclose(obs_np[:, 3], (angles_np[:, 0] - previous[:, 0]) / 0.02, atol=1e-9)
+        assert obs_np.shape == (8, observation_size(kind))
+
+
+def test_the_attitude_observation_is_the_papers_followed_by_roll_pitch_and_their_rates() -> None:
+    rng = np.random.default_rng(2)
+    roll, pitch = rng.uniform(-0.5, 0.5, 6), rng.uniform(-0.5, 0.5, 6)
+    before_roll, before_pitch = roll - 0.01, pitch + 0.02
+    quat = quat_from_roll_pitch(roll, pitch)
+    previous = pad_angles(quat_from_roll_pitch(before_roll, before_pitch))
+    h, hdot = rng.uniform(0, 2, 6), rng.uniform(-0.5, 0.5, 6)
+    paper, _ = build_observation(h, hdot, quat, previous, 0.02, "paper")
+    attitude, angles = build_observation(h, hdot, quat, previous, 0.02, "attitude")
+    np.testing.assert_array_equal(attitude[:, :4], paper)
+    np.testing.assert_allclose(attitude[:, 4], roll, atol=1e-12)
+    np.testing.assert_allclose(attitude[:, 5], pitch, atol=1e-12)
+    np.testing.assert_allclose(attitude[:, 6], 0.01 / 0.02, atol=1e-9)
+    np.testing.assert_allclose(attitude[:, 7], -0.02 / 0.02, atol=1e-9)
+    np.testing.assert_allclose(angles[:, 0], np.hypot(roll, pitch), atol=1e-12)

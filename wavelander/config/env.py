@@ -15,6 +15,9 @@ from dataclasses import dataclass
 
 from wavelander.config.fields import bounded
 
+OBSERVATION_KINDS = ("paper", "attitude")
+"""The actor's observation kinds (landing/observation.py builds each)."""
+
 
 @dataclass
 class EnvConfig:
@@ -76,10 +79,17 @@ class EnvConfig:
     obs_noise_height: float = bounded(0.02, ge=0.0)
     """Std of the Gaussian noise on the actor's h and hdot (the critic sees them clean)."""
     obs_noise_attitude: float = bounded(0.01, ge=0.0)
-    """Std of the Gaussian noise on the actor's tilt and tilt rate (the critic sees them clean)."""
+    """Std of the Gaussian noise on the actor's tilt and tilt rate, and on roll, pitch and their rates where the
+    observation has them (the critic sees them clean)."""
+    observation: str = "paper"
+    """The actor's observation: paper, [h, hdot, tilt, tilt_rate] (the paper's); attitude, the same four followed by
+    the pad's roll, pitch, roll rate and pitch rate (the exported policy records which in policy.json, and every
+    consumer builds that one)."""
 
     def check(self) -> tuple[list[str], str] | None:
         """Cross-field consistency: ranges must not be inverted; every drawn vehicle must be able to hover."""
+        if self.observation not in OBSERVATION_KINDS:
+            return ["observation"], f"'{self.observation}' is not one of {', '.join(OBSERVATION_KINDS)}"
         if self.init_height_min > self.init_height_max:
             return ["init_height_min", "init_height_max"], "init_height_min must not exceed init_height_max"
         if self.damping_min > self.damping_max:

@@ -15,18 +15,20 @@ from wavelander.control.cascade import Gains, lateral_velocity_reference
 from wavelander.deploy.estimator import PadFilter, pad_geometry
 from wavelander.deploy.frames import enu_to_ned
 from wavelander.deploy.telemetry import Telemetry
-from wavelander.landing.attitude import tilt_from_quat
-from wavelander.landing.observation import build_observation
+from wavelander.landing.observation import build_observation, pad_angles
 
 
 class Policy(Protocol):
     """What the node needs of an exported policy (wavelander.landing.policy.ExportedPolicy)."""
 
+    observation: str
+    """The observation kind it was trained on (landing/observation.py)."""
+
     def reset(self, n: int) -> None:
         """Start n fresh episodes (zero recurrent state)."""
 
     def act(self, obs: np.ndarray) -> np.ndarray:
-        """Raw vertical velocity command [n] for observations [n, 4]."""
+        """Raw vertical velocity command [n] for observations [n, entries of its kind]."""
 
 
 @dataclass(frozen=True)
@@ -81,7 +83,7 @@ class Commander:
         self.engaged = False
         self.aligned_ticks = 0
         self.integral = np.zeros(2)
-        self.previous_tilt: np.ndarray | None = None
+        self.previous_angles: np.ndarray | None = None
         self.used_stamp = -1.0
 
     def staleness(self, tel: Telemetry, now: float) -> str:
@@ -126,9 +128,11 @@ class Commander:
         state = self.filter.predict(min(now - tel.tag_time, self.cfg.tag_timeout_s))
         h, hdot = np.array([state.h]), np.array([state.hdot])
         pad_quat = state.pad_quat[None]
-        if self.previous_tilt is None:
-            self.previous_tilt = tilt_from_quat(pad_quat)
-        obs, self.previous_tilt = build_observation(h, hdot, pad_quat, self.previous_tilt, self.dt)
+        if self.previous_angles is None:
+            self.previous_angles = pad_angles(pad_quat)
+        obs, self.previous_angles = build_observation(
+            h, hdot, pad_quat, self.previous_angles, self.dt, self.policy.observation
+        )
         pad_velocity = tel.velocity[:2] + state.lateral_rate
         v_xy = self.lateral(state.lateral_error, state.lateral_rate, pad_velocity)
         aligned = (

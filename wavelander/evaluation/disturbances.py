@@ -28,7 +28,8 @@ def disturbance_rng(seed: int, episode: int) -> np.random.Generator:
 
 @dataclass(frozen=True)
 class EpisodeDisturbance:
-    """One episode's draws: observation noise [steps, 4], dropped ticks [steps], gust onset (s) and direction (rad)."""
+    """One episode's draws: observation noise [steps, observation size], dropped ticks [steps], gust onset (s) and
+    direction (rad)."""
 
     noise: np.ndarray
     dropped: np.ndarray
@@ -36,14 +37,18 @@ class EpisodeDisturbance:
     gust_direction: float
 
 
-def draw_disturbance(cfg: DisturbanceConfig, rng: np.random.Generator, steps: int) -> EpisodeDisturbance:
-    """Draw an episode's disturbances for `steps` control ticks, always in the same order from rng."""
-    scale = np.array([cfg.obs_noise_height] * 2 + [cfg.obs_noise_attitude] * 2)
-    noise = rng.standard_normal((steps, 4)) * scale
+def draw_disturbance(cfg: DisturbanceConfig, rng: np.random.Generator, steps: int, size: int = 4) -> EpisodeDisturbance:
+    """Draw an episode's disturbances for `steps` control ticks, always in the same order from rng; the noise on
+    an attitude observation's four extra entries (size 8) is drawn last, so the other draws stay as they are."""
+    scale = np.array([cfg.obs_noise_height] * 2 + [cfg.obs_noise_attitude] * (size - 2))
+    noise = rng.standard_normal((steps, 4))
     dropped = rng.uniform(0.0, 1.0, steps) < cfg.dropout_prob
     dropped[0] = False
     start = rng.uniform(cfg.gust_start_min_s, cfg.gust_start_max_s)
     direction = rng.uniform(0.0, 2 * np.pi)
+    if size > 4:
+        noise = np.concatenate([noise, rng.standard_normal((steps, size - 4))], axis=1)
+    noise = noise * scale
     return EpisodeDisturbance(noise=noise, dropped=dropped, gust_start=float(start), gust_direction=float(direction))
 
 
@@ -69,7 +74,7 @@ class ObservationChannel:
             self.buffer, self.last = self.buffer[mask], self.last[mask]
 
     def __call__(self, tick: int, obs: np.ndarray) -> np.ndarray:
-        """Observation [n, 4] delivered at control tick `tick` (0, 1, ... in order) given the true one [n, 4]."""
+        """Observation [n, size] delivered at control tick `tick` (0, 1, ... in order) given the true one."""
         if self.buffer is None or self.last is None:
             self.buffer = np.repeat(obs[:, None], self.delay + 1, axis=1)
             self.last = obs

@@ -32,7 +32,7 @@ from wavelander.evaluation.strategies import STRATEGIES, Strategy
 from wavelander.evaluation.strategies.oracle import PadFuture
 from wavelander.landing.attitude import tilt_from_quat
 from wavelander.landing.episode import check_rates, episode_streams
-from wavelander.landing.observation import build_observation
+from wavelander.landing.observation import OBSERVATION_SIZE, build_observation, observation_size, pad_angles
 from wavelander.landing.touchdown import PadFrame, gear_kinematics, pad_frame, touchdown_metrics
 from wavelander.motion.drift import deck_drift
 from wavelander.motion.multisine import WaveTrajectory, interpolate
@@ -94,13 +94,16 @@ def check_can_hover(vehicle: Vehicle, vehicle_cfg: VehicleConfig, mass_scale: fl
         )
 
 
-def observation_noise(config: RootConfig, seed: int, steps: int) -> np.ndarray:
-    """[steps, 4] Gaussian noise on [h, hdot, tilt, tilt_rate] of one episode (zeros unless eval.obs_noise)."""
+def observation_noise(config: RootConfig, seed: int, steps: int, size: int = OBSERVATION_SIZE) -> np.ndarray:
+    """[steps, size] Gaussian noise on the observation of one episode (zeros unless eval.obs_noise): the paper's
+    [h, hdot, tilt, tilt_rate] first, then the attitude kind's four, drawn after them, so the paper's columns are
+    the same draws whichever kind a grid builds."""
     if not config.eval.obs_noise:
-        return np.zeros((steps, 4))
+        return np.zeros((steps, size))
     _, rng = episode_streams(config.seed, seed)
-    scale = np.array([config.env.obs_noise_height] * 2 + [config.env.obs_noise_attitude] * 2)
-    return rng.standard_normal((steps, 4)) * scale
+    draws = [rng.standard_normal((steps, OBSERVATION_SIZE)) for _ in range(size // OBSERVATION_SIZE)]
+    scale = np.array([config.env.obs_noise_height] * 2 + [config.env.obs_noise_attitude] * (size - 2))
+    return np.concatenate(draws, axis=1) * scale
 
 
 class EpisodeBatch:
@@ -108,7 +111,7 @@ class EpisodeBatch:
 
     PER_EPISODE = (
         "ids", "pose", "rate", "strategy_of", "noise", "engaged", "aligned_ticks", "align_time",
-        "previous_tilt", "v_ref_z", "going_up", "retreats", "change_sum", "acting_ticks", "max_tilt", "max_body_tilt",
+        "previous_angles", "v_ref_z", "going_up", "retreats", "change_sum", "acting_ticks", "max_tilt", "max_body_tilt",
         "done", "gust_start", "gust_direction", "nonfinite",
     )  # fmt: skip
     """Per-episode arrays (first axis = episode), shrunk together when finished episodes are dropped."""
@@ -142,9 +145,14 @@ class EpisodeBatch:
             STRATEGIES[name](config, int((self.strategy_of == k).sum()), shared.get(name))
             for k, name in enumerate(self.strategy_names)
         ]
+        flown = shared.get("wavelander") if "wavelander" in self.strategy_names else None
+        self.observation = "paper" if flown is None else flown.observation  # the policy's kind; rules read 4 columns
+        size = observation_size(self.observation)
         control_steps = int(np.ceil(e.time_limit_s / config.control_dt)) + 1
-        self.noise = np.stack([observation_noise(config, s.seed, control_steps) for s in specs])
-        draws = [draw_disturbance(e.disturbance, disturbance_rng(config.seed, s.seed), control_steps) for s in specs]
+        self.noise = np.stack([observation_noise(config, s.seed, control_steps, size) for s in specs])
+        draws = [
+            draw_disturbance(e.disturbance, disturbance_rng(config.seed, s.seed), control_steps, size) for s in specs
+        ]
         self.channel = ObservationChannel(latency_ticks(e.disturbance, config.control_dt), draws)
         self.gust_start = np.array([d.gust_start for d in draws])
         self.gust_direction = np.array([d.gust_direction for d in draws])
@@ -154,7 +162,7 @@ class EpisodeBatch:
         self.engaged = np.zeros(n, dtype=bool)
         self.aligned_ticks = np.zeros(n, dtype=int)
         self.align_time = np.full(n, np.nan)
-        self.previous_tilt = np.zeros(n)
+        self.previous_angles = np.zeros((n, 3))
         self.v_ref_z = np.zeros(n)
         self.going_up = np.zeros(n, dtype=bool)
         self.retreats = np.zeros(n, dtype=int)
@@ -316,8 +324,10 @@ def _control_tick(
     """Strategy step at the control rate: observation, lateral-alignment latch, v_ref_z, retreat count."""
     config, e = batch.config, batch.config.eval
     if tick == 0:
-        batch.previous_tilt = tilt_from_quat(pad.quat)
-    obs, batch.previous_tilt = build_observation(h, hdot, pad.quat, batch.previous_tilt, config.control_dt)
+        batch.previous_angles = pad_angles(pad.quat)
+    obs, batch.previous_angles = build_observation(
+        h, hdot, pad.quat, batch.previous_angles, config.control_dt, batch.observation
+    )
     obs = batch.channel(tick, obs + batch.noise[:, tick])
     offset = np.hypot(*(position[:, :2] - pad.position[:, :2]).T)
     speed = np.hypot(*(velocity[:, :2] - pad.horizontal_velocity).T)

@@ -9,7 +9,7 @@ from gymnasium import spaces
 
 from wavelander.config.compose import compose
 from wavelander.config.root import RootConfig
-from wavelander.landing.observation import OBSERVATION_SIZE
+from wavelander.landing.observation import observation_size
 from wavelander.stages.composition import stage_overrides
 
 
@@ -21,9 +21,10 @@ def landing_config(overrides: Sequence[str] = ()) -> RootConfig:
     return compose(stage_overrides("train", list(overrides)))
 
 
-def observation_space() -> spaces.Box:
-    """[h (m), hdot (m/s), tilt (rad), tilt_rate (rad/s)], unbounded (noise and heave can take h below zero)."""
-    return spaces.Box(-np.inf, np.inf, shape=(OBSERVATION_SIZE,), dtype=np.float32)
+def observation_space(config: RootConfig) -> spaces.Box:
+    """[h (m), hdot (m/s), tilt (rad), tilt_rate (rad/s)] (env.observation=attitude: then roll, pitch (rad) and
+    their rates (rad/s)), unbounded (noise and heave can take h below zero)."""
+    return spaces.Box(-np.inf, np.inf, shape=(observation_size(config.env.observation),), dtype=np.float32)
 
 
 def action_space(config: RootConfig) -> spaces.Box:

@@ -57,7 +57,7 @@ class LandingVectorEnv(VectorEnv):
         self.device = device
         self.render_mode = render_mode
         self.metadata = {**self.metadata, "render_fps": round(1 / self.config.control_dt)}
-        self.single_observation_space = observation_space()
+        self.single_observation_space = observation_space(self.config)
         self.single_action_space = action_space(self.config)
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)

@@ -24,7 +24,7 @@ import torch
 
 from wavelander.errors import CheckpointError
 from wavelander.landing.command import limit_command
-from wavelander.landing.observation import OBSERVATION_SIZE
+from wavelander.landing.observation import OBSERVATION_NAMES, observation_kind, observation_size
 from wavelander.landing.onnx_policy import ACTION_OUTPUT, OBS_INPUT, OnnxModule
 from wavelander.landing.policy_meta import read_meta
 from wavelander.policies import SHIPPED, shipped_policy
@@ -142,6 +142,8 @@ class ExportedPolicy:
         self.path = path
         self.action_clip = float(meta["action_clip"])
         self.control_dt = float(meta["control_dt"])
+        self.observation = observation_kind(meta.get("observation", OBSERVATION_NAMES)) or "paper"
+        self.obs_size = observation_size(self.observation)
         if isinstance(module, OnnxModule):
             self.hidden_shape = (1, module.state_size)
             self.chunk = module.fixed_batch or CHUNK
@@ -174,12 +176,13 @@ class ExportedPolicy:
 
     @torch.no_grad()
     def act(self, obs: np.ndarray, rows: np.ndarray | None = None) -> np.ndarray:
-        """Vertical velocity commands [m] for observations [m, 4] of `rows` (all rows when None): clipped, then
+        """Vertical velocity commands [m] for observations [m, >= obs_size] of `rows` (all rows when None): the
+        policy reads its own kind's leading columns (the paper's 4 of the 8 the attitude kind has); clipped, then
         slew-rate limited from each row's previous command when the policy was trained so."""
         rows = np.arange(self.hidden.shape[1]) if rows is None else np.asarray(rows)
         index = torch.as_tensor(rows, dtype=torch.long)
         hidden = self.hidden[:, index]
-        x = torch.as_tensor(obs, dtype=torch.float32)
+        x = torch.as_tensor(obs[:, : self.obs_size], dtype=torch.float32)
         actions, states = [], []
         chunk = self.chunk
         for start in range(0, len(rows), chunk):
@@ -267,16 +270,17 @@ def check_action_shape(policy: ExportedPolicy) -> None:
     onnx = isinstance(policy.module, OnnxModule)
     try:
         with torch.no_grad():
-            action, _ = policy.module(torch.zeros(rows, OBSERVATION_SIZE), hidden)
+            action, _ = policy.module(torch.zeros(rows, policy.obs_size), hidden)
         shape = tuple(action.shape)
     except Exception as error:  # a module with another signature fails inside TorchScript with RuntimeError
         first = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
-        accepts = f"an '{OBS_INPUT}' [B, {OBSERVATION_SIZE}] input" if onnx else "obs [B, 4] and its hidden state"
+        size = policy.obs_size
+        accepts = f"an '{OBS_INPUT}' [B, {size}] input" if onnx else f"obs [B, {size}] and its hidden state"
         raise CheckpointError(
             f"{policy.path} does not accept {accepts} ({first[:120]})",
-            fix=f"export input '{OBS_INPUT}' [B, 4] and output '{ACTION_OUTPUT}' [B, 1]"
+            fix=f"export input '{OBS_INPUT}' [B, {size}] and output '{ACTION_OUTPUT}' [B, 1]"
             if onnx
-            else "export a policy with forward(obs [B, 4], hidden [L, B, H]) -> (action [B, 1], hidden)",
+            else f"export a policy with forward(obs [B, {size}], hidden [L, B, H]) -> (action [B, 1], hidden)",
         ) from None
     if shape != (rows, 1):
         named = "[" + ", ".join("B" if dim == rows else str(dim) for dim in shape) + "]"
@@ -291,11 +295,12 @@ def probe_finite(policy: ExportedPolicy, steps: int = PROBE_STEPS) -> None:
     """Run a probe batch of observations across the range a landing meets for a few steps; a NaN or inf action
     means the exported network is broken, so it is refused before any episode flies it."""
     rng = np.random.default_rng(0)
-    low, high = np.array([0.0, -1.0, 0.0, -2.0]), np.array([2.0, 1.0, 0.6, 2.0])
+    low = np.array([0.0, -1.0, 0.0, -2.0, -0.6, -0.6, -2.0, -2.0])[: policy.obs_size]
+    high = np.array([2.0, 1.0, 0.6, 2.0, 0.6, 0.6, 2.0, 2.0])[: policy.obs_size]
     probe = ExportedPolicy(policy.module, policy.meta, policy.path)
     probe.reset(PROBE_ROWS)
     for step in range(steps):
-        obs = rng.uniform(low, high, size=(PROBE_ROWS, OBSERVATION_SIZE))
+        obs = rng.uniform(low, high, size=(PROBE_ROWS, policy.obs_size))
         with np.errstate(invalid="ignore"):
             actions = probe.act(obs)
         if not np.isfinite(actions).all():
@@ -312,7 +317,7 @@ def probe_speed(policy: ExportedPolicy) -> None:
     its control period cannot command at the rate it was trained at, so it is refused before it flies."""
     probe = ExportedPolicy(policy.module, policy.meta, policy.path)
     probe.reset(1)
-    obs = np.array([[1.0, 0.0, 0.05, 0.0]])
+    obs = np.array([[1.0, 0.0, 0.05, 0.0, 0.03, 0.04, 0.0, 0.0][: policy.obs_size]])
     times = []
     for step in range(SPEED_WARMUP_STEPS + SPEED_PROBE_STEPS):
         start = time.perf_counter()

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from wavelander.errors import CheckpointError
-from wavelander.landing.observation import OBSERVATION_NAMES, OBSERVATION_SIZE, OBSERVATION_UNITS
+from wavelander.landing.observation import OBSERVATION_NAMES, OBSERVATIONS, observation_kind
 
 ACTION_CLIP_MAX = 5.0
 """m/s: the largest vertical velocity command a landing policy may clip to (the task's is 0.45 m/s)."""
@@ -88,17 +88,18 @@ def check_meta(meta_file: Path, meta: dict[str, Any]) -> None:
         _number(meta_file, meta, "validation_success", 0.0, 1.0)
     if "obs_size" in meta:
         _number(meta_file, meta, "obs_size", 0, math.inf, integer=True)
-    if meta.get("obs_size", OBSERVATION_SIZE) != OBSERVATION_SIZE or list(
-        meta.get("observation", OBSERVATION_NAMES)
-    ) != list(OBSERVATION_NAMES):
+    names = list(meta.get("observation", OBSERVATION_NAMES))
+    kind = observation_kind(names)
+    if kind is None or meta.get("obs_size", len(names)) != len(names):
+        known = "; ".join(f"{name}: {list(entries)}" for name, (entries, _) in OBSERVATIONS.items())
         raise CheckpointError(
-            f"{meta_file} expects a {meta.get('obs_size')}-entry observation {meta.get('observation')}, "
-            f"evaluation gives {OBSERVATION_SIZE} {list(OBSERVATION_NAMES)}",
-            fix="export a policy trained on the [h, hdot, tilt, tilt_rate] observation",
+            f"{meta_file} expects a {meta.get('obs_size', len(names))}-entry observation {names}, which is no "
+            f"observation this version builds ({known})",
+            fix="export a policy trained on one of these observations (env.observation)",
         )
-    if "units" in meta and list(meta["units"]) != list(OBSERVATION_UNITS):
+    if "units" in meta and list(meta["units"]) != list(OBSERVATIONS[kind][1]):
         raise CheckpointError(
-            f"{meta_file}: units={meta['units']!r} are not the observation's {list(OBSERVATION_UNITS)}", fix=FIX
+            f"{meta_file}: units={meta['units']!r} are not the observation's {list(OBSERVATIONS[kind][1])}", fix=FIX
         )
 
 

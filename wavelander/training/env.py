@@ -28,8 +28,8 @@ Model, per environment:
   there and the touchdown is scored with the tilt and hdot of that step. The time limit env.episode_length_s is
   reported as a time-out.
 
-Observations: "policy" is [h, hdot, tilt, tilt_rate] from the shared build_observation plus Gaussian noise (the
-actor's input); "critic" is the same observation without noise plus privileged state (pad roll, pitch, heave and
+Observations: "policy" is the env.observation kind of the shared build_observation ([h, hdot, tilt, tilt_rate],
+the paper's, or with the pad's roll, pitch and their rates after them) plus Gaussian noise (the actor's input); "critic" is the same observation without noise plus privileged state (pad roll, pitch, heave and
 heave rate, UAV speed, tau, delay, the commands still in the delay buffer), because the value function is not
 deployed and estimates better from the true state. Envs reset inside the step that ends their episode, so the
 returned observation is the next episode's first; extras["final_obs"] holds the ended rows' last observations
@@ -56,9 +56,9 @@ from rsl_rl.env import VecEnv
 from tensordict import TensorDict
 
 from wavelander.config.root import RootConfig
-from wavelander.landing.attitude import gear_clearance, quat_from_roll_pitch, tilt_from_quat
+from wavelander.landing.attitude import gear_clearance, quat_from_roll_pitch
 from wavelander.landing.command import limit_command
-from wavelander.landing.observation import OBSERVATION_SIZE, build_observation
+from wavelander.landing.observation import build_observation, observation_size, pad_angles
 from wavelander.motion import multisine
 from wavelander.training.reward import TERMS, reward_terms
 from wavelander.training.vertical import accel_bounds, vertical_step
@@ -80,7 +80,7 @@ _STATE = (
     "commands",
     "previous_command",
     "heave_rate",
-    "previous_tilt",
+    "previous_angles",
 )
 """Per-env state tensors (state_dict); the pads' parameters and state, the episode sums and the observations are
 stored beside them."""
@@ -132,9 +132,10 @@ class LandingEnv(VecEnv):
         self.commands = torch.zeros(n, config.env.delay_steps_max + 1, device=device)
         self.previous_command = torch.zeros(n, device=device)
         self.heave_rate = torch.zeros(n, device=device)
-        self.previous_tilt = torch.zeros(n, device=device)
+        self.previous_angles = torch.zeros(n, 3, device=device)
         self.episode_sums = {term: torch.zeros(n, device=device) for term in TERMS}
-        noise_std = [config.env.obs_noise_height] * 2 + [config.env.obs_noise_attitude] * 2
+        self.obs_size = observation_size(config.env.observation)
+        noise_std = [config.env.obs_noise_height] * 2 + [config.env.obs_noise_attitude] * (self.obs_size - 2)
         self.noise_scale = torch.tensor(noise_std, device=device)
         params = multisine.sample_params(config.wave, self.rng, n, tilt_scale).to_torch(device)
         self.wave_params = params
@@ -174,7 +175,8 @@ class LandingEnv(VecEnv):
         )
         self.episode_length_buf += 1
 
-        h, hdot, tilt, clean = self._clean_observation()
+        h, hdot, angles, clean = self._clean_observation()
+        tilt = angles[:, 0]
         pose = self.wave_state.pose
         contact = h <= gear_clearance(self.gear_half_span, pose[:, 1], pose[:, 2])
         time_out = (self.episode_length_buf >= self.max_episode_length) & ~contact
@@ -184,7 +186,7 @@ class LandingEnv(VecEnv):
         for term, value in terms.items():
             self.episode_sums[term] += value
         self.previous_command = command
-        self.previous_tilt = tilt.clone()
+        self.previous_angles = angles.clone()
 
         done = contact | time_out
         extras = {
@@ -212,17 +214,17 @@ class LandingEnv(VecEnv):
         self.heave_rate = (self.wave_state.pose[:, 0] - before) / self.wave_params.dt
 
     def _clean_observation(self) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
-        """h, hdot, tilt and the noise-free observation [B, 4] of the current state."""
+        """h, hdot, the pad's angles (tilt, roll, pitch) and the noise-free observation of the current state."""
         pose = self.wave_state.pose
         h = self.z - pose[:, 0]
         hdot = self.v - self.heave_rate
         quat = quat_from_roll_pitch(pose[:, 1], pose[:, 2])
-        obs, tilt = build_observation(h, hdot, quat, self.previous_tilt, self.dt)
-        return h, hdot, tilt, obs
+        obs, angles = build_observation(h, hdot, quat, self.previous_angles, self.dt, self.env_cfg.observation)
+        return h, hdot, angles, obs
 
     def _noise(self) -> torch.Tensor:
         """One draw of the actor's observation noise for every env."""
-        return torch.randn(self.num_envs, OBSERVATION_SIZE, device=self.device, generator=self.generator)
+        return torch.randn(self.num_envs, self.obs_size, device=self.device, generator=self.generator)
 
     def _observe(self, clean: torch.Tensor, noise: torch.Tensor) -> TensorDict:
         """Actor and critic observations from the noise-free observation of the current state."""
@@ -303,7 +305,7 @@ class LandingEnv(VecEnv):
             (self.accel_min, low),
             (self.accel_max, high),
             (self.rotor_tau, rotor_tau),
-            (self.previous_tilt, tilt_from_quat(quat_from_roll_pitch(start.pose[:, 1], start.pose[:, 2]))),
+            (self.previous_angles, pad_angles(quat_from_roll_pitch(start.pose[:, 1], start.pose[:, 2]))),
         ]
         self._put_rows(ids, fresh_values)
         self.commands[ids] = 0.0

@@ -25,7 +25,7 @@ from torch import nn
 from wavelander import atomic
 from wavelander.config.root import RootConfig
 from wavelander.errors import CheckpointError
-from wavelander.landing.observation import OBSERVATION_NAMES, OBSERVATION_SIZE, OBSERVATION_UNITS
+from wavelander.landing.observation import OBSERVATIONS, observation_size
 from wavelander.runtime.provenance import git_state
 from wavelander.training.checkpoint import load_checkpoint
 
@@ -66,6 +66,7 @@ def architecture(config: RootConfig) -> dict[str, Any]:
         "rnn_hidden_dim": ppo.rnn_hidden_dim,
         "rnn_num_layers": ppo.rnn_num_layers,
         "init_std": ppo.init_noise_std,
+        "observation": config.env.observation,
     }
 
 
@@ -97,7 +98,7 @@ def actor_kwargs(arch: dict[str, Any]) -> dict[str, Any]:
 def actor_from_checkpoint(payload: dict[str, Any]) -> RNNModel:
     """Rebuild the actor of a loaded checkpoint."""
     arch = payload["infos"]["architecture"]
-    obs = TensorDict({"policy": torch.zeros(1, OBSERVATION_SIZE)}, batch_size=[1])
+    obs = TensorDict({"policy": torch.zeros(1, observation_size(arch.get("observation", "paper")))}, batch_size=[1])
     actor = RNNModel(obs, {"actor": ["policy"]}, "actor", 1, **actor_kwargs(arch))
     try:
         actor.load_state_dict(payload["actor_state_dict"])
@@ -142,7 +143,7 @@ def write_exported(policy: InferencePolicy, out_dir: Path, metadata: dict[str, A
 
 def _write_modules(policy: InferencePolicy, out_dir: Path) -> None:
     torch.jit.script(policy).save(str(out_dir / "policy.pt"))
-    obs = torch.zeros(2, OBSERVATION_SIZE)
+    obs = torch.zeros(2, policy.rnn.input_size)
     hidden = policy.initial_hidden(2)
     batch = torch.export.Dim("batch", min=1)
     torch.onnx.export(
@@ -166,16 +167,17 @@ def policy_metadata(
     to its run folder (<output_dir>/train/<source_run>/<checkpoint>), never by this machine's absolute paths."""
     run_dir = checkpoint.resolve().parent.parent
     arch = payload["infos"]["architecture"]
+    names, units = OBSERVATIONS[arch.get("observation", "paper")]
     return {
-        "observation": list(OBSERVATION_NAMES),
-        "units": list(OBSERVATION_UNITS),
+        "observation": list(names),
+        "units": list(units),
         "action_clip": payload["infos"].get("action_clip", config.env.action_clip),
         "control_dt": payload["infos"].get("control_dt", config.control_dt),
         "command_rate_max": payload["infos"].get("command_rate_max", config.env.command_rate_max),
         "rnn_type": arch["rnn_type"],
         "rnn_hidden_dim": arch["rnn_hidden_dim"],
         "rnn_num_layers": arch["rnn_num_layers"],
-        "obs_size": OBSERVATION_SIZE,
+        "obs_size": len(names),
         "source_run": run_dir.name,
         "source_mlflow_run_id": source_mlflow_run_id,
         "git_commit": git_state()[0],
