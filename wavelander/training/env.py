@@ -28,13 +28,14 @@ Model, per environment:
   there and the touchdown is scored with the tilt and hdot of that step. The time limit env.episode_length_s is
   reported as a time-out.
 
-Observations: "policy" is the env.observation kind of the shared build_observation ([h, hdot, tilt, tilt_rate],
-the paper's, or with the pad's roll, pitch and their rates after them) plus Gaussian noise (the actor's input); "critic" is the same observation without noise plus privileged state (pad roll, pitch, heave and
-heave rate, UAV speed, tau, delay, the commands still in the delay buffer), because the value function is not
-deployed and estimates better from the true state. Envs reset inside the step that ends their episode, so the
-returned observation is the next episode's first; extras["final_obs"] holds the ended rows' last observations
-(policy and critic, in done.nonzero() order, with the same noise draw as their next first one) for consumers that
-bootstrap or report them (wavelander.gym).
+Observations: "policy" is the env.observation kind of the shared build_observation ([h, hdot, tilt, tilt_rate], the
+paper's, or with the pad's roll, pitch and their rates after them) plus Gaussian noise (the actor's input); "critic"
+is the same observation without noise plus privileged state (pad roll, pitch, heave and heave rate, UAV speed, tau,
+delay, the commands still in the delay buffer), because the value function is not deployed and estimates better from
+the true state. Envs reset inside the step that ends their episode, so the returned observation is the next
+episode's first; extras["final_obs"] holds the ended rows' last observations (policy and critic, in done.nonzero()
+order, with the same noise draw as their next first one) for consumers that bootstrap or report them
+(wavelander.gym).
 
 Randomness: per-episode draws (wave parameters, initial state, delay, mass, damping) come from a NumPy generator,
 per-step draws (OU noise, observation noise) from a torch generator, both seeded from the env's seed, so a seeded
