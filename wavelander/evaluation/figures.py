@@ -70,7 +70,7 @@ def stacked_bins(cells: Sequence[Mapping[str, Any]], waves: Sequence[str], path:
         axis.set_title(f"{vehicle.upper()} {wave}", fontsize=9)
         axis.set_ylim(0, 100)
         axis.grid(axis="y", alpha=0.3)
-    axes[0].set_ylabel("touchdown attitude (%)")
+    axes[0].set_ylabel("episodes per theta_td bin (%)")
     figure.legend(fontsize=7, ncol=len(BIN_LABELS), loc="lower center")
     figure.tight_layout(rect=(0, 0.06, 1, 1))
     figure.savefig(path, dpi=110)
@@ -95,7 +95,9 @@ def cdf(rows: Sequence[Mapping[str, Any]], waves: Sequence[str], threshold: floa
                 linestyle="--" if strategy == "constant" else "-",
                 label=label(strategy, vehicle),
             )
-        axis.axvline(threshold, color="grey", linewidth=0.8)
+        axis.axvline(
+            threshold, color="grey", linewidth=0.8, linestyle=":", label=f"success threshold {threshold:g} rad"
+        )
         axis.set_title(f"max roll/pitch {wave}")
         axis.set_xlabel("theta_td (rad)")
         axis.set_xlim(0, max([0.6, *(1.02 * r["theta_td"] for r in rows if r["landed"])]))
