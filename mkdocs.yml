@@ -65,6 +65,7 @@ nav:
   - FAQ and troubleshooting: faq.md
   - Reference:
       - Commands and configuration: reference/cli.md
+      - How each stage behaves: reference/details.md
       - Python API: reference/api.md
   - Results: results.md
   - Experiments:

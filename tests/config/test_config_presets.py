@@ -51,7 +51,9 @@ def test_every_file_a_preset_names_exists() -> None:
     assert {(preset, path) for preset, path in named if not (ROOT / path).exists()} == set()
 
 
-def test_the_readme_table_lists_every_preset() -> None:
-    rows = re.findall(r"^\| `([\w/]+)` \| (.+?) \|", (ROOT / "README.md").read_text(), flags=re.MULTILINE)
+def test_the_reference_table_lists_every_preset() -> None:
+    rows = re.findall(
+        r"^\| `([\w/]+)` \| (.+?) \|", (ROOT / "docs" / "reference" / "cli.md").read_text(), flags=re.MULTILINE
+    )
     listed = {group: set(re.findall(r"`([\w.]+)`", cell)) for group, cell in rows if group in GROUPS}
     assert listed == {group: set(available_options(group)) for group in GROUPS}
