@@ -13,6 +13,7 @@ import multiprocessing.synchronize
 import threading
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -145,7 +146,7 @@ class EpisodeBatch:
             STRATEGIES[name](config, int((self.strategy_of == k).sum()), shared.get(name))
             for k, name in enumerate(self.strategy_names)
         ]
-        flown = shared.get("wavelander") if "wavelander" in self.strategy_names else None
+        flown: Any = shared.get("wavelander") if "wavelander" in self.strategy_names else None  # ExportedPolicy
         self.observation = "paper" if flown is None else flown.observation  # the policy's kind; rules read 4 columns
         size = observation_size(self.observation)
         control_steps = int(np.ceil(e.time_limit_s / config.control_dt)) + 1
