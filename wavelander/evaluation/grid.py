@@ -33,7 +33,7 @@ from wavelander.evaluation.workers import run_in_processes
 from wavelander.landing.episode import check_rates, initial_conditions
 from wavelander.landing.policy import ExportedPolicy, load_policy
 from wavelander.motion.platform import episode_motion
-from wavelander.runtime.progress_lines import ProgressLines
+from wavelander.runtime.progress_lines import ProgressLines, plain
 from wavelander.sim.vehicle import load_vehicle
 
 
@@ -90,7 +90,7 @@ def run_grid(
             TimeElapsedColumn(),
             console=console,
             transient=False,
-            disable=console is None,
+            disable=console is None or plain(console),
         ) as progress,
     ):
         total = sum(len(chunk) for _, chunk in units)

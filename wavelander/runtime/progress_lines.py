@@ -15,6 +15,31 @@ def plain(console: Any) -> bool:
     return console is not None and not console.is_terminal
 
 
+def clock(seconds: float) -> str:
+    """Seconds as H:MM:SS, the form of rich's own time columns."""
+    minutes, second = divmod(max(round(seconds), 0), 60)
+    hours, minute = divmod(minutes, 60)
+    return f"{hours}:{minute:02d}:{second:02d}"
+
+
+class Pace:
+    """Time left of a loop of alike steps (training iterations), from the steps this process has timed: a resumed
+    run's earlier steps, and whatever came before the first step here (building the env, the baselines), are not
+    its pace."""
+
+    def __init__(self) -> None:
+        self.first: tuple[int, float] | None = None
+
+    def remaining_s(self, done: int, total: int, step_s: float) -> float:
+        """Seconds left after `done` of `total` steps; `step_s` (the step just finished) until two are timed."""
+        now = time.monotonic()
+        if self.first is None:
+            self.first = (done, now)
+            return step_s * (total - done)
+        first_done, first_time = self.first
+        return (now - first_time) / (done - first_done) * (total - done)
+
+
 class ProgressLines:
     """Prints `<label>: done/total <unit> (p %), elapsed, rate` at most every EVERY_S seconds, and at the end."""
 

@@ -22,7 +22,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from wavelander import atomic
 from wavelander.config.root import RootConfig
 from wavelander.config.wave import WaveConfig
-from wavelander.runtime.progress_lines import plain
+from wavelander.runtime.progress_lines import Pace, clock, plain
 from wavelander.runtime.run_context import RunContext
 from wavelander.training.checkpoint import (
     BEST,
@@ -79,6 +79,10 @@ def runner_config(config: RootConfig) -> dict[str, Any]:
     }
 
 
+NO_REWARD = "- (no episode has ended yet)"
+"""The mean reward shown before any training episode has ended (rsl-rl averages finished episodes only)."""
+
+
 class Trainer:
     """The per-iteration work around rsl-rl's loop: curriculum, validation, best checkpoint, progress."""
 
@@ -99,6 +103,7 @@ class Trainer:
         self.baselines: dict[str, float] = {}
         self.started = time.monotonic()
         self.completed = 0
+        self.pace = Pace()
         self.env = LandingEnv(
             config, config.ppo.num_envs, ctx.device, seed=config.seed, tilt_scale=self.curriculum.scale
         )
@@ -200,7 +205,8 @@ class Trainer:
         return metrics
 
     def on_iteration(self, summary: dict[str, Any]) -> None:
-        """After each PPO update: validate when due, widen the tilt, report."""
+        """After each PPO update: validate when due, widen the tilt, report. Lines name the iteration by its 0-based
+        index, as checkpoints (model_<it>.pt), validation.csv and the summary do, beside the count done."""
         it, total = summary["iteration"], summary["total"]
         due = (it + 1) % self.config.ppo.validation_interval == 0 or it == total - 1
         write = self.runner.logger.writer
@@ -210,14 +216,16 @@ class Trainer:
             write.add_scalar("Validation/best_success", self.best_success, it)
         self.env.set_tilt_scale(self.curriculum.advance(it + 1))
         val = "-" if self.last_validation is None else f"{self.last_validation['success']:.2f}"
-        reward = "-" if math.isnan(summary["reward"]) else f"{summary['reward']:.1f}"
+        reward = NO_REWARD if math.isnan(summary["reward"]) else f"{summary['reward']:.1f}"
         sps = int(summary["steps_per_s"])
         self.completed = it + 1
         self.progress.update(self.task, completed=it + 1, reward=reward, val=val, sps=sps)
         if plain(self.ctx.console):
+            left = self.pace.remaining_s(it + 1, total, summary["collect_time"] + summary["learn_time"])
             rounds = f", validation success {val}" if due else ""
             self.ctx.console.print(
-                f"train iteration {it + 1}/{total}: {sps} samples/s, mean reward {reward}{rounds}",
+                f"train iteration {it} ({it + 1}/{total} done): {sps} samples/s, mean reward {reward}{rounds}; "
+                f"{clock(time.monotonic() - self.started)} elapsed, ETA {clock(left)}",
                 markup=False,
                 highlight=False,
             )
@@ -275,7 +283,8 @@ def bounds_of(trainer: Trainer, row: Mapping[str, float]) -> dict[str, dict[str,
 
 
 def progress_bar(ctx: RunContext) -> Progress:
-    """The training progress bar on the run's console."""
+    """The training progress bar on the run's console; none in a log, where its last frame would follow the plain
+    lines (Trainer.on_iteration)."""
     return Progress(
         TextColumn("[bold]train"),
         BarColumn(),
@@ -285,4 +294,5 @@ def progress_bar(ctx: RunContext) -> Progress:
         TextColumn("{task.fields[sps]} steps/s"),
         TimeRemainingColumn(),
         console=ctx.console,
+        disable=plain(ctx.console),
     )
