@@ -6,6 +6,7 @@ Heavy libraries (torch, MuJoCo, MLflow, Hydra) are imported inside the commands,
 
 from __future__ import annotations
 
+import functools
 import shlex
 import sys
 from collections.abc import Callable
@@ -15,20 +16,27 @@ from typing import Annotated, Any
 import typer
 from wavelander.cli.dry_run import print_config
 from wavelander.cli.given_once import check_given_once
+from wavelander.cli.help import Command, groups_help, presets
 from wavelander.cli.rerun import interrupt_message, note_drift, rerun_folder, restored_overrides, resumed_folder
 from wavelander.cli.usage import OneLineErrors
 
 from wavelander import __version__
 
+GROUPS_HELP = groups_help()
 app = typer.Typer(
     cls=OneLineErrors,
     name="wavelander",
     help="Train, evaluate, sweep and export learned landing controllers for UAVs on wave-disturbed decks.\n\n"
     "Every command takes Hydra overrides, e.g. `wavelander train vehicle=x2 wave=60deg`.",
+    epilog=GROUPS_HELP,
     no_args_is_help=True,
     add_completion=True,
     pretty_exceptions_enable=False,
 )
+
+
+command = functools.partial(app.command, cls=Command, epilog=GROUPS_HELP)
+"""app.command for a command that takes overrides: flags untyped in its help, the config groups listed below it."""
 
 
 def _complete_override(ctx: typer.Context, incomplete: str) -> list[str]:
@@ -146,19 +154,22 @@ def main_options(
     """wavelander: learned landing on wave-disturbed platforms."""
 
 
-@app.command()
+@command()
 def train(overrides: Overrides = None, config: Rerun = None, dry_run: DryRun = False) -> None:
     """Train the WaveLander policy with rsl-rl PPO (CPU preset without CUDA); resume with resume=<run>."""
     _dispatch("train", overrides or [], dry_run, rerun=config)
 
 
-@app.command("eval")
+@command("eval")
 def evaluate(
     overrides: Overrides = None,
     seeds: Annotated[int | None, typer.Option(min=1, help="Paired seeds per cell.")] = None,
     policy: Policy = None,
     traces: Annotated[int | None, typer.Option(min=0, help="Write per-step traces of the first K seeds.")] = None,
-    grid: Annotated[str | None, typer.Option(help="Evaluation preset to run, e.g. 'paper' for the full grid.")] = None,
+    grid: Annotated[
+        str | None,
+        typer.Option(help=f"Evaluation preset to run (eval=): {', '.join(presets('eval'))}; paper is the full grid."),
+    ] = None,
     shards: Annotated[int | None, typer.Option(help="Jobs the paired seeds are split over (eval.shards, 1).")] = None,
     launcher: Annotated[str | None, typer.Option(help="joblib, submitit_local or submitit_slurm (shards).")] = None,
     config: Rerun = None,
@@ -171,7 +182,7 @@ def evaluate(
     _dispatch("evaluate", extra + (overrides or []), dry_run, rerun=config)
 
 
-@app.command()
+@command()
 def export(
     source: Annotated[str, typer.Argument(help="Training run folder, checkpoint file, or MLflow run id.")],
     overrides: Overrides = None,
@@ -191,7 +202,7 @@ def _export_label(source: str) -> str:
     return f"export_{path.name}"
 
 
-@app.command()
+@command()
 def ablate(
     overrides: Overrides = None,
     seeds: Annotated[int | None, typer.Option(min=1, help="Paired evaluation seeds per cell.")] = None,
@@ -226,7 +237,7 @@ def ablate(
     _guarded(action)
 
 
-@app.command()
+@command()
 def tune(
     overrides: Overrides = None,
     trials: Annotated[
@@ -258,7 +269,7 @@ def tune(
     _guarded(action)
 
 
-@app.command()
+@command()
 def reproduce(
     overrides: Overrides = None,
     seeds: Annotated[int | None, typer.Option(min=1, help="Paired seeds per cell (paper: 100).")] = None,
@@ -274,7 +285,7 @@ def reproduce(
     _dispatch("reproduce", extra + (overrides or []), dry_run)
 
 
-@app.command()
+@command()
 def waves(
     overrides: Overrides = None,
     seeds: Annotated[int | None, typer.Option(min=1, help="Realisations to sample (waves.seeds, 20).")] = None,
@@ -291,7 +302,7 @@ def waves(
     _dispatch("waves", extra + (overrides or []), dry_run, run_dir=out)
 
 
-@app.command()
+@command()
 def fly(
     overrides: Overrides = None,
     connect: Annotated[str | None, typer.Option(help="MAVLink connection, e.g. udpin:127.0.0.1:14540.")] = None,
@@ -312,7 +323,7 @@ def fly(
     _dispatch("fly", extra + (overrides or []), dry_run)
 
 
-@app.command("sim-mavlink")
+@command("sim-mavlink")
 def sim_mavlink(
     overrides: Overrides = None,
     with_node: Annotated[
@@ -335,7 +346,7 @@ def sim_mavlink(
     _dispatch("sim-mavlink", extra + (overrides or []), dry_run)
 
 
-@app.command()
+@command()
 def render(
     overrides: Overrides = None,
     episodes: Annotated[int | None, typer.Option(min=1, help="First K evaluation episodes to film (1).")] = None,
@@ -354,7 +365,7 @@ def render(
     _dispatch("render", extra + (overrides or []), dry_run)
 
 
-@app.command("eval-perception")
+@command("eval-perception")
 def eval_perception(
     overrides: Overrides = None,
     seeds: Annotated[int | None, typer.Option(min=1, help="Paired seeds (deploy.perception_seeds, 10).")] = None,
@@ -366,7 +377,7 @@ def eval_perception(
     _dispatch("eval-perception", extra + (overrides or []), dry_run)
 
 
-@app.command()
+@app.command(cls=Command)
 def ui(
     overrides: Overrides = None,
     port: Annotated[int, typer.Option(min=1, max=65535, help="Port on 127.0.0.1.")] = 5000,

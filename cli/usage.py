@@ -7,7 +7,7 @@ import sys
 from typing import Any
 
 import typer
-from typer.core import TyperGroup
+from wavelander.cli.help import Group
 
 
 def _click_errors() -> Any:
@@ -20,7 +20,7 @@ def _click_errors() -> Any:
         return importlib.import_module("click.exceptions")
 
 
-class OneLineErrors(TyperGroup):
+class OneLineErrors(Group):
     """Usage errors (a bad option value, an unknown option) as one line like every other error, not a box."""
 
     def main(  # type: ignore[override]  # the same parameters, standalone_mode handled here
