@@ -125,7 +125,8 @@ def build_plan(config: RootConfig, sweep: Sweep) -> dict[str, Any]:
 
 def sweep_dir(config: RootConfig, sweep: Sweep) -> Path:
     """The sweep's folder: a readable label and a hash of every override that is not placement, so that the same
-    command gives the same folder (which is what makes a re-run resume) and any other command another."""
+    command gives the same folder (which is what makes a re-run resume) and any other command another; within 80
+    characters, the label's 71 and the hash's 9."""
     identity_overrides = [o for o in sweep.fixed if not o.startswith(SWEEP_PLACEMENT)]
     swept = [
         "=".join([key, "+".join(sorted({c.overrides[i].split("=", 1)[1] for c in sweep.cells}))])
@@ -137,4 +138,4 @@ def sweep_dir(config: RootConfig, sweep: Sweep) -> Path:
     ]
     label = [o for o in identity_overrides if not o.startswith(NOT_SWEEPABLE)]
     digest = hashlib.sha256(json.dumps([swept, sorted(identity_overrides)]).encode()).hexdigest()[:8]
-    return Path(config.output_dir) / "ablate" / f"{run_label('sweep', [*shown, *label])[:90]}-{digest}"
+    return Path(config.output_dir) / "ablate" / f"{run_label('sweep', [*shown, *label], chars=71)}-{digest}"

@@ -87,11 +87,27 @@ def safe_name(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9._-]+", "", text.replace("=", "-").replace("/", "_").replace(",", "_"))
 
 
-def run_label(stage: str, overrides: list[str] | tuple[str, ...]) -> str:
-    """A run name that says what makes the run unique: the stage and its overrides."""
-    kept = [o for o in overrides if not o.startswith(PLACEMENT_KEYS)]
-    parts = [safe_name(o)[:40] for o in kept]
-    return "_".join([stage, *[p for p in parts if p]])[:100]
+LABEL_CHARS = 64
+"""Characters of a run label at most: with its 16-character time stamp a run folder's name stays within 80."""
+
+
+def run_label(stage: str, overrides: list[str] | tuple[str, ...], chars: int = LABEL_CHARS) -> str:
+    """A run name that says what makes the run unique: the stage and its overrides, never cut mid-word. Within
+    `chars`, each override is named whole, else by its key alone, else left out and counted (`_2_more`); the run
+    folder's overrides.txt holds them all."""
+    parts = [p for p in (safe_name(o) for o in overrides if not o.startswith(PLACEMENT_KEYS)) if p]
+    whole = "_".join([stage, *parts])
+    if len(whole) <= chars:
+        return whole
+    room = chars - len(f"_{len(parts)}_more")
+    label, left_out = stage, 0
+    for part in parts:
+        fitting = [word for word in (part, part.split("-", 1)[0]) if len(label) + 1 + len(word) <= room]
+        if fitting:
+            label += f"_{fitting[0]}"
+        else:
+            left_out += 1
+    return f"{label}_{left_out}_more" if left_out else label
 
 
 def _new_run_dir(root: Path, label: str) -> Path:
