@@ -46,6 +46,7 @@ def test_paper_grid_writes_table_figures_and_logs_to_mlflow(tmp_path: Path, isol
     for method in ("Constant descent (CF2)", "Constant descent (X2)", "WaveLander (CF2)", "WaveLander (X2)"):
         assert f"| {method} |" in table
     assert "| Method | 30deg | 40deg | 60deg |" in table
+    assert f"WaveLander flew `{policy}`, not the shipped policy." in table
     for figure in ("theta_td_bins.png", "theta_td_cdf.png", "policy_behaviour.png"):
         assert (run_dir / figure).stat().st_size > 10_000
     with open(run_dir / "traces.csv", newline="") as handle:
@@ -56,6 +57,18 @@ def test_paper_grid_writes_table_figures_and_logs_to_mlflow(tmp_path: Path, isol
     assert "cf2.30deg.constant.success_rate" in run.data.metrics
     artifacts = {a.path for a in client.list_artifacts(run.info.run_id)}
     assert {"episodes.csv", "summary.json", "table.md"} <= artifacts
+
+
+def test_a_table_names_the_policy_file_only_when_it_is_not_the_shipped_one(tmp_path: Path) -> None:
+    from wavelander.policies import shipped_policy
+    from wavelander.stages.evaluate import named_policy
+
+    assert (
+        named_policy(str(shipped_policy())) is None and named_policy(str(shipped_policy().with_suffix(".onnx"))) is None
+    )
+    assert named_policy(None) is None
+    assert named_policy(str(shipped_policy("paper"))) == str(shipped_policy("paper"))
+    assert named_policy(str(tmp_path / "policy.pt")) == str(tmp_path / "policy.pt")
 
 
 def test_listed_presets_keep_the_runs_other_overrides() -> None:

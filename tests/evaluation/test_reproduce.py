@@ -41,7 +41,10 @@ def test_reproduce_writes_the_side_by_side_table(tmp_path: Path, isolated: list[
     grid = ["eval.vehicles=[cf2]", "eval.waves=[30deg]"]
     result = CliRunner().invoke(app, ["reproduce", *isolated, *grid, "--seeds", "3", "--policy", str(policy)])
     assert result.exit_code == 0, result.output
+    assert result.output.count("Reproduction of the paper's Table II") == 1  # one table printed: not the grid's too
+    assert "Percentage of landings" not in result.output
     run = next((tmp_path / "reproduce").iterdir())
+    assert f"WaveLander flew `{policy}`, not the shipped policy." in (run / "table.md").read_text()
     table = (run / "reproduction.md").read_text()
     assert "| CF2 | 30deg |" in table and "33%" in table and "66%" in table
     rows = json.loads((run / "reproduction.json").read_text())

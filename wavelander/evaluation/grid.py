@@ -143,12 +143,17 @@ def summarise(rows: list[dict], config: RootConfig) -> list[dict[str, Any]]:
     return add_oracle_fraction(cells)
 
 
-def table_markdown(cells: list[dict], waves: list[str], vehicles: list[str], threshold: float) -> str:
-    """The paper's Table: success (theta_td <= threshold) per method x bound, both vehicles, with intervals."""
+def table_markdown(
+    cells: list[dict], waves: list[str], vehicles: list[str], threshold: float, policy: str | None
+) -> str:
+    """The paper's Table: success (theta_td <= threshold) per method x bound, both vehicles, with intervals; it
+    names `policy`, the file WaveLander flew, when given (a table of another policy must not read as the shipped
+    one's)."""
     strategies = sorted({c["strategy"] for c in cells}, key=lambda s: (s != "constant", s))
     lines = [
         f"Percentage of landings with touchdown attitude mismatch <= {threshold:.2f} rad (Wilson 95 % interval); "
         "upright: of those, the ones that neither tipped over nor bounced in the second after first contact.",
+        *([f"WaveLander flew `{policy}`, not the shipped policy."] if policy else []),
         "",
         "| Method | " + " | ".join(waves) + " |",
         "|---|" + "---|" * len(waves),

@@ -17,15 +17,21 @@ from wavelander.evaluation.grid import run_grid, summarise, table_markdown, writ
 from wavelander.evaluation.strategies import STRATEGIES
 from wavelander.evaluation.workers import WorkerLost
 from wavelander.landing.policy import ExportedPolicy, PolicyChoice, choose_policy, load_policy
+from wavelander.policies import SHIPPED
 from wavelander.runtime.run_context import RunContext
 from wavelander.runtime.terminal import print_markdown
 from wavelander.stages.eval_shards import ShardsUnfinished, run_sharded
 
 
+def _flies_policy(config: RootConfig) -> bool:
+    """Whether a strategy of the grid flies the policy file (eval.policy)."""
+    return any(STRATEGIES[s].needs_policy for s in config.eval.strategies if s in STRATEGIES)
+
+
 def _chosen(config: RootConfig, run_dir: Path) -> tuple[RootConfig, PolicyChoice | None]:
     """The config with eval.policy set to the policy file it flies (None when no strategy needs one). A training
     checkpoint is exported into run_dir/exported first (once: a resumed run flies the export it made)."""
-    if not any(STRATEGIES[s].needs_policy for s in config.eval.strategies if s in STRATEGIES):
+    if not _flies_policy(config):
         return config, None
     choice = choose_policy(config.eval.policy, config.output_dir)
     if choice.checkpoint:
@@ -62,18 +68,29 @@ def _sim_seconds(rows: list[dict], config: RootConfig) -> float:
     return sum(r["time_to_touchdown"] if r["landed"] else config.eval.time_limit_s for r in rows)
 
 
+def named_policy(policy_file: str | None) -> str | None:
+    """The policy file a table names: the one flown, unless it is the shipped default (or none was flown)."""
+    if policy_file is None or Path(policy_file).resolve().parent == SHIPPED / "default":
+        return None
+    return policy_file
+
+
 def write_table_and_figures(
-    out: Path, cells: list[dict], rows: list[dict], waves: list[str], vehicles: list[str], threshold: float
+    out: Path, cells: list[dict], rows: list[dict], config: RootConfig, waves: list[str], vehicles: list[str]
 ) -> None:
-    """A grid's table.md and its touchdown figures (theta_td_bins.png, theta_td_cdf.png) in `out`."""
-    atomic.write_text(out / "table.md", table_markdown(cells, waves, vehicles, threshold))
+    """A grid's table.md (naming the policy file it flew when that is not the shipped one) and its touchdown
+    figures (theta_td_bins.png, theta_td_cdf.png) in `out`."""
+    threshold = config.eval.success_threshold
+    flown = named_policy(config.eval.policy) if _flies_policy(config) else None
+    atomic.write_text(out / "table.md", table_markdown(cells, waves, vehicles, threshold, flown))
     figures.stacked_bins(cells, waves, out / "theta_td_bins.png")
     figures.cdf(rows, waves, threshold, out / "theta_td_cdf.png")
 
 
-def run(config: RootConfig, ctx: RunContext, policy: ExportedPolicy | None = None) -> None:
+def run(config: RootConfig, ctx: RunContext, policy: ExportedPolicy | None = None, show_table: bool = True) -> None:
     """The `evaluate` stage: run the grid into ctx.run_dir, then log the summary and the folder to MLflow; it
-    flies `policy` where the caller loaded it (the CLI, before the run folder exists), else loads it once here."""
+    flies `policy` where the caller loaded it (the CLI, before the run folder exists), else loads it once here.
+    `reproduce` passes show_table=False: it prints its own table of the same grid."""
     implicit = config.eval.policy is None
     config, choice = _chosen(config, Path(ctx.run_dir))
     loaded = policy
@@ -144,7 +161,7 @@ def run(config: RootConfig, ctx: RunContext, policy: ExportedPolicy | None = Non
         "cells": cells,
     }
     atomic.write_json(out / "summary.json", summary)
-    write_table_and_figures(out, cells, rows, wave_names, vehicle_names, config.eval.success_threshold)
+    write_table_and_figures(out, cells, rows, config, wave_names, vehicle_names)
     if config.eval.name == "tilt_sweep":
         figures.tilt_sweep(cells, {w.name: w.tilt_bound_deg for w in waves}, out / "tilt_sweep.png")
     if traces:
@@ -154,7 +171,8 @@ def run(config: RootConfig, ctx: RunContext, policy: ExportedPolicy | None = Non
             shown[: max(1, min(3, len(shown)))], config.eval.success_threshold, out / "policy_behaviour.png"
         )
     ctx.console.print(f"[bold]eval[/] {len(rows) - len(done)} episodes in {wall:.1f} s ({speed or 0.0:.0f} sim-s/s)")
-    print_markdown(ctx.console, (out / "table.md").read_text())
+    if show_table:
+        print_markdown(ctx.console, (out / "table.md").read_text())
     metrics: dict[str, float] = {"wall_s": wall, "sim_s_per_wall_s": speed or 0.0}
     for cell in cells:
         prefix = f"{cell['vehicle']}.{cell['wave']}.{cell['strategy']}"

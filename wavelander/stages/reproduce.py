@@ -53,7 +53,7 @@ def _grid(config: RootConfig, ctx: RunContext, folder: str) -> tuple[dict[str, A
         "cells": cells,
     }
     atomic.write_json(out / "summary.json", summary)
-    evaluate.write_table_and_figures(out, cells, rows, wave_names, vehicle_names, config.eval.success_threshold)
+    evaluate.write_table_and_figures(out, cells, rows, config, wave_names, vehicle_names)
     return summary, rows
 
 
@@ -153,7 +153,7 @@ def run(config: RootConfig, ctx: RunContext) -> None:
     """Run the grid with the shipped policy (or --policy) and write reproduction.md (or extended.md) and json."""
     policy = config.eval.policy or str(shipped_policy())
     config = dataclasses.replace(config, eval=dataclasses.replace(config.eval, policy=policy))
-    evaluate.run(config, ctx)
+    evaluate.run(config, ctx, show_table=False)
     summary = json.loads((ctx.run_dir / "summary.json").read_text())
     if config.eval.name == "extended":
         sections = [extended_markdown(summary)]
