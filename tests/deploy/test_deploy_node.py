@@ -300,3 +300,30 @@ def test_tilt_rate_seen_by_the_policy_is_smooth_with_30_hz_tags_and_50_hz_contro
         commander.tick(tel, now)
     rates = np.array(seen)[-40:, 3]
     assert rates == pytest.approx(np.full(40, 0.5), abs=0.1)
+
+
+def test_an_attitude_policy_sees_the_pads_roll_pitch_and_their_rates_from_the_tag():
+    """A policy trained on env.observation=attitude gets its 8 entries in the node too: the paper's four, then the
+    pad's roll (rolling at 0.5 rad/s here), pitch and their rates."""
+    seen = []
+
+    class Attitude(DescendPolicy):
+        observation = "attitude"
+
+        def act(self, obs: np.ndarray) -> np.ndarray:
+            seen.append(obs[0].copy())
+            return np.array([0.0])
+
+    commander = Commander(DeployConfig(), Attitude(), VehicleConfig(), GEAR, DT, 0.05, 0.1, 0.0)
+    tel = telemetry_over_pad(0.0)
+    for k in range(60):
+        now = k * DT
+        tel.last_message = tel.heartbeat_time = tel.position_time = tel.attitude_time = now
+        tel.tag_time, tel.tag_stamp = now, now
+        tel.tag_rotation = quat_to_mat(np.asarray(quat_from_roll_pitch(np.float64(0.1 + 0.5 * now), np.float64(0))))
+        commander.tick(tel, now)
+    last = np.array(seen)[-20:]
+    assert last.shape == (20, 8)
+    assert last[:, 6] == pytest.approx(np.full(20, 0.5), abs=0.1)  # roll rate
+    assert last[:, 7] == pytest.approx(np.zeros(20), abs=0.05)  # pitch rate
+    assert np.abs(last[:, 4]) == pytest.approx(last[:, 2], abs=1e-6)  # |roll| is the tilt with pitch 0

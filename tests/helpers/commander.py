@@ -17,6 +17,8 @@ GEAR = np.array([0.0, 0.0, -0.05])
 class DescendPolicy:
     """Always asks to descend at 0.4 m/s: any descent that reaches a setpoint came from here."""
 
+    observation = "paper"
+
     def __init__(self) -> None:
         self.resets = 0
 

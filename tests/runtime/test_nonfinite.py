@@ -59,6 +59,8 @@ def test_a_nan_command_fails_its_episode_by_name_and_leaves_the_batch_alone(
 
 
 class NanPolicy:
+    observation = "paper"
+
     def reset(self, n: int) -> None:
         pass
 
