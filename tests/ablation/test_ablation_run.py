@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import pytest
 from helpers.sweep import TINY
 from mlflow.tracking import MlflowClient
 from typer.testing import CliRunner
@@ -24,6 +25,7 @@ def _exported_at(sweep: Path, slug_start: str) -> int:
     return (cell / "train" / "seed-0" / "exported" / "policy.pt").stat().st_mtime_ns
 
 
+@pytest.mark.slow
 def test_sweep_runs_cells_in_parallel_survives_a_failed_cell_and_resumes(tmp_path: Path, monkeypatch) -> None:
     monkeypatch.delenv("MLFLOW_TRACKING_URI", raising=False)
     code, output = _sweep(tmp_path, "--launcher", "joblib", "--n-jobs", "2")

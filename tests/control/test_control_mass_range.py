@@ -95,6 +95,7 @@ def test_mass_presets_compose(preset: str, mass_scale: float) -> None:
     assert disturbance.name == preset and disturbance.mass_scale == mass_scale
 
 
+@pytest.mark.slow
 def test_reproduce_extended_runs_the_mass_presets(tmp_path: Path, isolated: list[str]) -> None:
     assert EXTENDED_DISTURBANCES == ("mass_light", "mass_heavy")
     policy = write_policy(tmp_path / "policy")

@@ -6,6 +6,7 @@ import dataclasses
 import json
 from pathlib import Path
 
+import pytest
 from helpers.policies import write_policy
 from typer.testing import CliRunner
 from wavelander.cli.main import app
@@ -53,6 +54,7 @@ def test_reproduce_writes_the_side_by_side_table(tmp_path: Path, isolated: list[
         assert (run / name).exists(), name
 
 
+@pytest.mark.slow
 def test_reproduce_extended_reports_every_strategy_against_the_oracle_and_the_tuned_rule(
     tmp_path: Path, isolated: list[str]
 ) -> None:

@@ -67,6 +67,7 @@ def test_sim_mavlink_stops_its_rendering_thread_when_the_node_fails(tmp_path: Pa
     assert_clean_error(result, "cannot open MAVLink connection")
 
 
+@pytest.mark.slow
 def test_render_exits_0_and_says_it_took_the_shipped_policy(tmp_path: Path, offscreen_gl: None) -> None:
     pytest.importorskip("imageio_ffmpeg")
     result = wavelander(tmp_path, "render", "--width", "64", "--height", "48", *SHORT)
@@ -75,6 +76,7 @@ def test_render_exits_0_and_says_it_took_the_shipped_policy(tmp_path: Path, offs
     assert list(tmp_path.glob("render/*/render.mp4"))
 
 
+@pytest.mark.slow
 def test_eval_perception_exits_0(tmp_path: Path, offscreen_gl: None) -> None:
     pytest.importorskip("pupil_apriltags")
     result = wavelander(tmp_path, "eval-perception", "--seeds", "1", *SHORT)
@@ -83,6 +85,7 @@ def test_eval_perception_exits_0(tmp_path: Path, offscreen_gl: None) -> None:
     assert "more than one new minima" not in result.stdout + result.stderr  # the AprilTag C library's diagnostic
 
 
+@pytest.mark.slow
 def test_sim_mavlink_with_node_exits_0(tmp_path: Path, offscreen_gl: None) -> None:
     pytest.importorskip("pymavlink")
     result = wavelander(
