@@ -120,13 +120,15 @@ def _dispatch(stage: str, overrides: list[str], dry_run: bool, rerun: Path | Non
             typer.echo(done, err=True)
             typer.echo(f"run folder: {folder}")
             return
+        from wavelander.runtime.distributed import launched
         from wavelander.runtime.registry import resolve, run_stage
 
         resolve(stage)
         if stage == "evaluate" and choice is not None and choice.loaded is not None:
             options["policy"] = choice.loaded  # loaded once, before the run folder exists
         run_dir = run_stage(stage, config, full, argv=sys.argv, **options)
-        typer.echo(f"run folder: {run_dir}")
+        if launched().lead:  # under torchrun the other ranks print nothing
+            typer.echo(f"run folder: {run_dir}")
 
     _guarded(action)
 

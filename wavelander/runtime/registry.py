@@ -72,10 +72,18 @@ def run_stage(
     run_dir: Path | None = None,
     **options: Any,
 ) -> Path:
-    """Run one stage in a fresh run context and return its run folder."""
-    from wavelander.runtime.run_context import run_context
+    """Run one stage in a fresh run context and return its run folder. Under torchrun every process joins the
+    process group first; rank 0 runs in the run context, the other ranks in a follower's."""
+    from wavelander.runtime import distributed
+    from wavelander.runtime.run_context import follower_context, resolve_device, run_context
 
     function = resolve(name)
-    with run_context(config, name, overrides, argv=argv, parent_run_id=parent_run_id, run_dir=run_dir) as ctx:
-        function(config, ctx, **options)
+    ranks = distributed.launched()
+    with distributed.process_group(resolve_device(config.device), ranks):
+        if ranks.lead:
+            context = run_context(config, name, overrides, argv=argv, parent_run_id=parent_run_id, run_dir=run_dir)
+        else:
+            context = follower_context(config, name, overrides)
+        with context as ctx:
+            function(config, ctx, **options)
     return ctx.run_dir

@@ -28,7 +28,7 @@ from rich.console import Console
 from wavelander import atomic
 from wavelander.config.root import RootConfig
 from wavelander.errors import ConfigError, WavelanderError
-from wavelander.runtime import lock
+from wavelander.runtime import distributed, lock
 from wavelander.runtime.provenance import provenance
 from wavelander.runtime.redact import redact, redact_config
 from wavelander.runtime.terminal import make_console
@@ -45,14 +45,19 @@ def seed_everything(seed: int) -> None:
 
 
 def resolve_device(device: str) -> str:
-    """'auto' picks CUDA when present; asking for CUDA without it is a config error."""
+    """'auto' picks CUDA when present; asking for CUDA without it is a config error. Under torchrun, CUDA is this
+    process's cuda:LOCAL_RANK (wavelander.runtime.distributed)."""
     import torch
 
+    ranks = distributed.launched()
     if device == "auto":
-        return "cuda" if torch.cuda.is_available() else "cpu"
+        device = "cuda" if torch.cuda.is_available() else "cpu"
     if device.startswith("cuda") and not torch.cuda.is_available():
-        raise ConfigError(f"device={device} but CUDA is not available here", fix="use device=cpu or device=auto")
-    return device
+        fix = "use device=cpu or device=auto"
+        if ranks.distributed:
+            fix += " (torchrun's CPU processes train together over gloo)"
+        raise ConfigError(f"device={device} but CUDA is not available here", fix=fix)
+    return distributed.rank_device(device, ranks)
 
 
 def flatten(config: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
@@ -117,6 +122,8 @@ class RunContext:
     console: Console
     tracker: Tracker
     overrides: list[str] = field(default_factory=list)
+    ranks: distributed.Ranks = field(default_factory=distributed.Ranks)
+    """This process's place under torchrun; only the lead (rank 0) writes run_dir and the MLflow run."""
 
     @property
     def mlflow_run_id(self) -> str | None:
@@ -258,7 +265,9 @@ def run_context(
         console=console or make_console(stderr=True),
         tracker=tracker,
         overrides=list(overrides),
+        ranks=distributed.launched(),
     )
+    distributed.from_lead(run_dir)  # the other ranks' run_dir (nothing where no process group is joined)
     try:
         with terminate_as_interrupt():
             yield ctx
@@ -285,3 +294,24 @@ def run_context(
         held.release()
     if config.tracking.enabled and tracker.error is not None:
         raise failure(tracker, run_dir)
+
+
+@contextmanager
+def follower_context(
+    config: RootConfig, stage: str, overrides: list[str] | tuple[str, ...] = ()
+) -> Iterator[RunContext]:
+    """The context of a torchrun rank other than 0: seeded config.seed + rank, on its own device, in the run folder
+    rank 0 made (which it reads, never writes), with no MLflow run and a console that prints nothing."""
+    ranks = distributed.launched()
+    device = resolve_device(config.device)
+    seed_everything(config.seed + ranks.rank)
+    yield RunContext(
+        stage=stage,
+        config=config,
+        run_dir=distributed.from_lead(None),
+        device=device,
+        console=Console(stderr=True, quiet=True),
+        tracker=Tracker("", config.output_dir),  # never started: every call is dropped
+        overrides=list(overrides),
+        ranks=ranks,
+    )

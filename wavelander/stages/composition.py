@@ -59,17 +59,46 @@ def _checkpoints(stage: str, config: RootConfig) -> None:
     """The checkpoints that resume=, init_from= and export's source name exist (a run folder, a checkpoint file or
     an MLflow run id), so that a typo fails in one line before any run folder or MLflow run exists."""
     from wavelander.runtime import lock
+    from wavelander.runtime.distributed import launched
     from wavelander.training.checkpoint import resolve_checkpoint
     from wavelander.training.warm_start import exported_policy_file
 
-    if stage == "train" and config.resume and Path(config.resume).is_dir():
-        lock.check_free(Path(config.resume))  # its latest checkpoint may still be being written
+    if stage == "train" and config.resume and Path(config.resume).is_dir() and launched().lead:
+        lock.check_free(Path(config.resume))  # its latest checkpoint may still be being written (or rank 0 has it)
     if stage == "train" and config.resume:
         resolve_checkpoint(config.resume, config, prefer_best=False)
     if stage == "train" and config.init_from and exported_policy_file(config.init_from) is None:
         resolve_checkpoint(config.init_from, config, prefer_best=True)
     if stage == "export" and config.export.source:
         resolve_checkpoint(config.export.source, config, prefer_best=True)
+
+
+def _ranks(stage: str, config: RootConfig) -> None:
+    """Under torchrun only train runs, and ppo.num_envs (the total over all processes) splits evenly over them,
+    into shares that each fill ppo.num_mini_batches."""
+    from wavelander.runtime.distributed import launched
+
+    world = launched().world_size
+    if world == 1:
+        return
+    if stage != "train":
+        raise ConfigError(
+            f"torchrun started {world} processes of `{stage}`, which runs in one process",
+            fix=f"run `wavelander {stage}` without torchrun (torchrun is for `-m wavelander train`)",
+        )
+    envs, mini_batches = config.ppo.num_envs, config.ppo.num_mini_batches
+    if envs % world:
+        raise ConfigError(
+            f"ppo.num_envs={envs} (the total over all processes) does not split evenly over torchrun's {world} "
+            "processes",
+            fix=f"set ppo.num_envs to a multiple of {world} (e.g. {max(world, envs - envs % world)})",
+        )
+    if mini_batches > envs // world:
+        raise ConfigError(
+            f"ppo.num_mini_batches={mini_batches} is more than the {envs // world} environments of each of "
+            f"torchrun's {world} processes (the recurrent PPO splits each process's environments)",
+            fix=f"set ppo.num_mini_batches to at most {envs // world}, or raise ppo.num_envs",
+        )
 
 
 def _start(stage: str, config: RootConfig) -> None:
@@ -88,6 +117,7 @@ def _start(stage: str, config: RootConfig) -> None:
 def preflight(stage: str, config: RootConfig) -> None:
     """Raise ConfigError for a device, strategy, preset, replay record or checkpoint the stage would refuse later."""
     _start(stage, config)
+    _ranks(stage, config)
     _checkpoints(stage, config)
     if stage in EVALUATING:
         from wavelander.evaluation.strategies import check_strategies

@@ -1,6 +1,7 @@
 """Stage `train`: rsl-rl PPO on the batched landing env (wavelander.training.trainer), then export the best
 checkpoint. `resume=<run>` goes on in that run's folder and MLflow run from its latest checkpoint, as the
-uninterrupted run would (wavelander.training.resume); a run that finished resumes to itself."""
+uninterrupted run would (wavelander.training.resume); a run that finished resumes to itself. Under torchrun
+(`torchrun --nproc_per_node=N -m wavelander train`) N processes train the one policy; rank 0 writes the run."""
 
 from __future__ import annotations
 
@@ -71,7 +72,8 @@ def run(config: RootConfig, ctx: RunContext) -> None:
     validation_waves = wave_presets(config.ppo.validation_waves)
     with writer.bound(ctx), progress_bar(ctx) as progress:
         trainer = Trainer(config, ctx, progress, validation_waves)
-        baseline = trainer.baseline()  # before a resume restores the generators: the runs' draws stay in step
+        lead = ctx.ranks.lead  # under torchrun rank 0 alone flies the baselines, selects, exports and reports
+        baseline = trainer.baseline() if lead else 0.0  # before a resume restores the generators: draws stay in step
         start = trainer.resume(config.resume) if config.resume else 0
         if config.init_from:
             trainer.start_from(config.init_from)
@@ -83,6 +85,8 @@ def run(config: RootConfig, ctx: RunContext) -> None:
         except KeyboardInterrupt as error:
             error.detail = trainer.redo_note()  # type: ignore[attr-defined]  # read by the CLI's interrupt message
             raise
+    if not lead:
+        return
     best = ctx.run_dir / CHECKPOINT_DIR / BEST
     final = best if best.is_file() else resolve_checkpoint(str(ctx.run_dir), config, prefer_best=False)
     selection: dict[str, float] = {}

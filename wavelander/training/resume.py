@@ -7,7 +7,9 @@ global generators (torch's samples the actions and shuffles the mini-batches), t
 (its episodes are mid-flight when an iteration ends), the actor's and critic's GRU states, and the logger's episode
 buffers (the mean reward it reports). With it, an interrupted-then-resumed run writes the same checkpoints,
 validation rows and export as an uninterrupted one. The validation rows up to the checkpoint are kept
-(`kept_history`); those after it are flown again with the iterations they belong to.
+(`kept_history`); those after it are flown again with the iterations they belong to. Under torchrun each rank steps
+its own env with its own generators: rank 0's checkpoint keeps the other ranks' states too (PEERS), so that a
+resume with as many processes goes on as the uninterrupted run; with another number of processes it cannot.
 """
 
 from __future__ import annotations
@@ -26,6 +28,8 @@ from wavelander.training.env import LandingEnv
 
 CONTINUATION = "continuation"
 """Key of a checkpoint's continuation state (absent in checkpoints written before it existed)."""
+PEERS = "continuation_peers"
+"""Key of the continuation states of ranks 1, 2, ... of a torchrun run, in rank order (absent for one process)."""
 HISTORY_FILE = "validation.json"
 """A training run's validation rounds, one entry per round (validation.csv is the same table, rounded)."""
 
@@ -66,6 +70,26 @@ def capture(env: LandingEnv, alg: PPO, logger: Logger) -> dict[str, Any]:
             "timesteps": logger.tot_timesteps,
         },
     }
+
+
+def on_cpu(state: Any) -> Any:
+    """A captured state with every tensor on the CPU, as it travels from one rank to another."""
+    if isinstance(state, torch.Tensor):
+        return state.cpu()
+    if isinstance(state, dict):
+        return {key: on_cpu(value) for key, value in state.items()}
+    if isinstance(state, list | tuple):
+        return type(state)(on_cpu(value) for value in state)
+    return state
+
+
+def own_state(payload: dict[str, Any], rank: int, world_size: int) -> dict[str, Any] | None:
+    """This rank's continuation state in a checkpoint, None where it has none: one written before continuation
+    states existed, or by a run of another number of processes (whose envs were split otherwise)."""
+    peers = payload.get(PEERS, [])
+    if CONTINUATION not in payload or 1 + len(peers) != world_size:
+        return None
+    return payload[CONTINUATION] if rank == 0 else peers[rank - 1]
 
 
 def restore(state: dict[str, Any], env: LandingEnv, alg: PPO, logger: Logger) -> None:

@@ -5,6 +5,10 @@ checkpoints/best.pt (best validation success so far), validation.json and valida
 under the training distribution, which picks best.pt as the paper does, and on each of ppo.validation_waves beside
 constant descent and wait-for-calm on the same seeds), exported/ (the best checkpoint, or the last one when no round
 ran), rsl_rl.json and model.txt (what rsl-rl built).
+
+Under torchrun (wavelander.runtime.distributed) every rank trains on its share of ppo.num_envs, seeded seed + rank,
+and advances the curriculum; rank 0 alone validates and writes, while the others wait for it in their next
+collective.
 """
 
 from __future__ import annotations
@@ -99,15 +103,21 @@ class Trainer:
         self.baselines: dict[str, float] = {}
         self.started = time.monotonic()
         self.completed = 0
+        ranks = ctx.ranks
         self.env = LandingEnv(
-            config, config.ppo.num_envs, ctx.device, seed=config.seed, tilt_scale=self.curriculum.scale
+            config,
+            config.ppo.num_envs // ranks.world_size,
+            ctx.device,
+            seed=config.seed + ranks.rank,
+            tilt_scale=self.curriculum.scale,
         )
         sink = _Sink()
         with contextlib.redirect_stdout(sink):
             self.runner = WavelanderRunner(
                 self.env, runner_config(config), str(self.checkpoint_dir), ctx.device, self.on_iteration, self.state
             )
-        (ctx.run_dir / "model.txt").write_text(sink.text)
+        if ranks.lead:
+            (ctx.run_dir / "model.txt").write_text(sink.text)
 
     def state(self) -> dict[str, Any]:
         """Training state stored in every checkpoint (plain values: weights_only loading)."""
@@ -138,13 +148,14 @@ class Trainer:
         if self.history:
             self.started -= float(self.history[-1]["wall_time_s"])
         best = checkpoint.parent / BEST
-        if best.is_file() and best.resolve() != (self.checkpoint_dir / BEST).resolve():
+        if self.ctx.ranks.lead and best.is_file() and best.resolve() != (self.checkpoint_dir / BEST).resolve():
             self.checkpoint_dir.mkdir(parents=True, exist_ok=True)
             shutil.copy2(best, self.checkpoint_dir / BEST)
         self.ctx.set_tags({"resumed_from": str(checkpoint.resolve())})
         if not self.runner.continued:
             self.ctx.console.print(
-                f"[bold yellow]{checkpoint} holds no generator or env state[/] (an older wavelander wrote it): the "
+                f"[bold yellow]{checkpoint} holds no generator or env state for {self.ctx.ranks.world_size} "
+                "process(es)[/] (an older wavelander, or a run of another number of processes, wrote it): the "
                 "resumed run goes on from its weights, optimiser and curriculum, but not as the uninterrupted run would"
             )
         self.completed = done + 1
@@ -203,6 +214,7 @@ class Trainer:
         """After each PPO update: validate when due, widen the tilt, report."""
         it, total = summary["iteration"], summary["total"]
         due = (it + 1) % self.config.ppo.validation_interval == 0 or it == total - 1
+        due = due and self.ctx.ranks.lead  # the other ranks wait for rank 0's round in their next collective
         write = self.runner.logger.writer
         if due:
             for key, value in self.validate(it).items():
