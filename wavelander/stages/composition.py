@@ -84,7 +84,7 @@ def _ranks(stage: str, config: RootConfig) -> None:
     if stage != "train":
         raise ConfigError(
             f"torchrun started {world} processes of `{stage}`, which runs in one process",
-            fix=f"run `wavelander {stage}` without torchrun (torchrun is for `-m wavelander train`)",
+            fix="run it without torchrun (torchrun trains: `torchrun --nproc_per_node=N -m wavelander train`)",
         )
     envs, mini_batches = config.ppo.num_envs, config.ppo.num_mini_batches
     if envs % world:
