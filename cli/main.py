@@ -120,14 +120,13 @@ def _dispatch(stage: str, overrides: list[str], dry_run: bool, rerun: Path | Non
             typer.echo(done, err=True)
             typer.echo(f"run folder: {folder}")
             return
-        from wavelander.runtime.distributed import launched
-        from wavelander.runtime.registry import resolve, run_stage
+        from wavelander.runtime import distributed, registry
 
-        resolve(stage)
+        registry.resolve(stage)
         if stage == "evaluate" and choice is not None and choice.loaded is not None:
             options["policy"] = choice.loaded  # loaded once, before the run folder exists
-        run_dir = run_stage(stage, config, full, argv=sys.argv, **options)
-        if launched().lead:  # under torchrun the other ranks print nothing
+        run_dir = registry.run_stage(stage, config, full, argv=sys.argv, **options)
+        if distributed.launched().lead:  # under torchrun the other ranks print nothing
             typer.echo(f"run folder: {run_dir}")
 
     _guarded(action)

@@ -121,7 +121,7 @@ def test_an_interrupted_torchrun_run_resumed_with_torchrun_equals_the_uninterrup
     cut = torchrun(tmp_path, "ppo.max_iterations=3", "run_name=cut", STOP_AFTER="1")  # model_1.pt is not written
     assert cut.returncode != 0
     folders = {path.name.rsplit("-", 1)[-1]: path for path in (tmp_path / "train").iterdir()}
-    assert sorted(path.name for path in (folders["cut"] / "checkpoints").iterdir()) == ["best.pt", "model_0.pt"]
+    assert files(folders["cut"] / "checkpoints") == ["best.pt", "model_0.pt"]
     resumed = torchrun(tmp_path, f"resume={folders['cut']}")
     assert resumed.returncode == 0, resumed.stderr[-3000:]
     assert "holds no generator or env state" not in resumed.stderr
