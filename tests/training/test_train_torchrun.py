@@ -21,7 +21,7 @@ from wavelander.config import compose
 from wavelander.runtime.registry import run_stage
 from wavelander.stages.composition import stage_overrides
 from wavelander.training.checkpoint import load_checkpoint
-from wavelander.training.resume import CONTINUATION, PEERS
+from wavelander.training.resume import CONTINUATION, PEERS, own_state
 
 TINY = [
     "device=cpu",
@@ -165,3 +165,12 @@ def test_torchrun_runs_no_other_command(isolated: list[str], monkeypatch: pytest
     result = CliRunner().invoke(app, ["eval", *isolated, "device=cpu"])
     assert result.exit_code == 2
     assert "torchrun started 2 processes of `evaluate`, which runs in one process; fix:" in result.stderr
+
+
+def test_a_checkpoint_gives_each_rank_its_own_state_only_with_as_many_processes() -> None:
+    two = {CONTINUATION: {"rank": 0}, PEERS: [{"rank": 1}]}
+    assert [own_state(two, rank, 2) for rank in (0, 1)] == [{"rank": 0}, {"rank": 1}]
+    assert own_state(two, 0, 1) is None and own_state(two, 0, 4) is None  # its envs were split in two
+    one = {CONTINUATION: {"rank": 0}}
+    assert own_state(one, 0, 1) == {"rank": 0} and own_state(one, 1, 2) is None
+    assert own_state({}, 0, 1) is None  # written before continuation states existed
