@@ -17,6 +17,7 @@ import typer
 from wavelander.cli.dry_run import print_config
 from wavelander.cli.given_once import check_given_once
 from wavelander.cli.help import Command, groups_help, presets
+from wavelander.cli.options import DryRun, Overrides, Policy, Rerun, ShippedPolicy
 from wavelander.cli.rerun import interrupt_message, note_drift, rerun_folder, restored_overrides, resumed_folder
 from wavelander.cli.usage import OneLineErrors
 
@@ -37,34 +38,6 @@ app = typer.Typer(
 
 command = functools.partial(app.command, cls=Command, epilog=GROUPS_HELP)
 """app.command for a command that takes overrides: flags untyped in its help, the config groups listed below it."""
-
-
-def _complete_override(ctx: typer.Context, incomplete: str) -> list[str]:
-    """Shell completion of an override: group=option and dotted keys of the schema, given the overrides before."""
-    from wavelander.config.completion import complete_override
-
-    return complete_override(incomplete, list(ctx.params.get("overrides") or []))
-
-
-Overrides = Annotated[
-    list[str] | None,
-    typer.Argument(help="Hydra overrides, e.g. wave=60deg reward.sigma_theta=0.02", autocompletion=_complete_override),
-]
-DryRun = Annotated[bool, typer.Option("--dry-run", help="Print the composed config and exit without work.")]
-Rerun = Annotated[
-    Path | None,
-    typer.Option(
-        "--config",
-        help="A run's config.yaml (or its folder): run again with that run's own overrides, the ones given here last.",
-    ),
-]
-POLICY_HELP = "Exported policy.pt or its folder, or any ONNX policy file (obs [B, 4] -> actions [B, 1]; default: {})."
-Policy = Annotated[
-    Path | None, typer.Option(help=POLICY_HELP.format("the newest export under output_dir, else shipped"))
-]
-ShippedPolicy = Annotated[
-    Path | None, typer.Option(help=POLICY_HELP.format("the shipped one, never an export not given"))
-]
 
 
 def _flags(settings: dict[str, object]) -> list[str]:
@@ -128,13 +101,14 @@ def _dispatch(stage: str, overrides: list[str], dry_run: bool, rerun: Path | Non
             typer.echo(done, err=True)
             typer.echo(f"run folder: {folder}")
             return
-        from wavelander.runtime.registry import resolve, run_stage
+        from wavelander.runtime import distributed, registry
 
-        resolve(stage)
+        registry.resolve(stage)
         if stage == "evaluate" and choice is not None and choice.loaded is not None:
             options["policy"] = choice.loaded  # loaded once, before the run folder exists
-        run_dir = run_stage(stage, config, full, argv=sys.argv, **options)
-        typer.echo(f"run folder: {run_dir}")
+        run_dir = registry.run_stage(stage, config, full, argv=sys.argv, **options)
+        if distributed.launched().lead:  # under torchrun the other ranks print nothing
+            typer.echo(f"run folder: {run_dir}")
 
     _guarded(action)
 
