@@ -126,3 +126,25 @@ def test_a_finished_run_resumes_to_itself(tmp_path: Path, isolated: list[str]) -
     assert (exported.stat().st_mtime_ns, (folder / "status.json").read_text()) == before
     runs = client.search_runs([experiment])
     assert len(runs) == 1 and runs[0].info.end_time == run_before.info.end_time
+
+
+def test_a_resume_with_another_network_size_is_refused_before_any_folder_or_mlflow_run(
+    tmp_path: Path, isolated: list[str]
+) -> None:
+    one_iteration = [o for o in TINY if not o.startswith("ppo.max_iterations=")] + ["ppo.max_iterations=1"]
+    assert CliRunner().invoke(app, ["train", *isolated, *one_iteration, "run_name=small"]).exit_code == 0
+    folder = next((tmp_path / "train").iterdir())
+    recorded = (folder / "overrides.txt").read_text()
+    client = MlflowClient(f"sqlite:///{tmp_path}/mlflow.db")
+    experiment = client.get_experiment_by_name("wavelander").experiment_id
+
+    for override in ("ppo.rnn_hidden_dim=128", "ppo.actor_hidden_dims=[64,64]"):
+        refused = CliRunner().invoke(app, ["train", f"resume={folder}", "ppo.max_iterations=2", override])
+        errors = [line for line in refused.output.splitlines() if line.startswith("error:")]
+        key = override.split("=")[0]
+        assert refused.exit_code == 2 and len(errors) == 1, refused.output
+        assert key in errors[0] and f"drop the {key} override" in errors[0] and "start a new run" in errors[0]
+        assert list((tmp_path / "train").iterdir()) == [folder]
+        assert (folder / "overrides.txt").read_text() == recorded
+        runs = client.search_runs([experiment])
+        assert len(runs) == 1 and runs[0].info.status == "FINISHED"

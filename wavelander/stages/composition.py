@@ -57,15 +57,16 @@ def _presets(group: str, names: list[str] | None, key: str) -> None:
 
 def _checkpoints(stage: str, config: RootConfig) -> None:
     """The checkpoints that resume=, init_from= and export's source name exist (a run folder, a checkpoint file or
-    an MLflow run id), so that a typo fails in one line before any run folder or MLflow run exists."""
+    an MLflow run id), and that the one resume= names holds the network the config gives, so that a typo fails in
+    one line before any run folder or MLflow run exists."""
     from wavelander.runtime import lock
-    from wavelander.training.checkpoint import resolve_checkpoint
+    from wavelander.training.checkpoint import check_network, resolve_checkpoint
     from wavelander.training.warm_start import exported_policy_file
 
     if stage == "train" and config.resume and Path(config.resume).is_dir():
         lock.check_free(Path(config.resume))  # its latest checkpoint may still be being written
     if stage == "train" and config.resume:
-        resolve_checkpoint(config.resume, config, prefer_best=False)
+        check_network(resolve_checkpoint(config.resume, config, prefer_best=False), config)
     if stage == "train" and config.init_from and exported_policy_file(config.init_from) is None:
         resolve_checkpoint(config.init_from, config, prefer_best=True)
     if stage == "export" and config.export.source:

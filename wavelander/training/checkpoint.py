@@ -2,7 +2,8 @@
 
 A checkpoint is rsl-rl's dict (actor, critic and optimiser state, "iter") with "infos" holding wavelander's
 training state (curriculum, best validation, network architecture) as plain values, so that every checkpoint
-loads with torch.load(weights_only=True): loading one never runs code from the file.
+loads with torch.load(weights_only=True): loading one never runs code from the file. A resume trains the network
+a checkpoint holds, so a size given otherwise is refused before the run starts (`check_network`).
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ import torch
 
 from wavelander import atomic
 from wavelander.config.root import RootConfig
-from wavelander.errors import CheckpointError
+from wavelander.errors import CheckpointError, ConfigError
 
 CHECKPOINT_DIR = "checkpoints"
 """Folder of a training run that holds its checkpoints."""
@@ -103,3 +104,33 @@ def resolve_checkpoint(source: str, config: RootConfig, prefer_best: bool) -> Pa
     if best.is_file():
         return best
     raise CheckpointError(f"run folder {run_dir} has no checkpoints", fix="train first, or give another run")
+
+
+def network_sizes(state: dict[str, torch.Tensor]) -> tuple[list[int], int, int]:
+    """The MLP hidden sizes, GRU hidden size and GRU layer count an actor's or critic's weights hold (read from the
+    tensors, so checkpoints of any wavelander version answer)."""
+    linears = sorted(int(name.split(".")[1]) for name in state if name.startswith("mlp.") and name.endswith(".weight"))
+    hidden = [int(state[f"mlp.{index}.weight"].shape[0]) for index in linears[:-1]]
+    layers = [name for name in state if name.startswith("rnn.rnn.weight_hh_l")]
+    return hidden, int(state["rnn.rnn.weight_hh_l0"].shape[1]), len(layers)
+
+
+def check_network(path: Path, config: RootConfig) -> None:
+    """Refuse to resume from a checkpoint whose network sizes differ from the config's ppo ones (its weights would
+    not load), naming the first key that differs, before any run folder or MLflow run exists."""
+    payload = load_checkpoint(path)
+    actor_hidden, rnn_hidden, rnn_layers = network_sizes(payload["actor_state_dict"])
+    ppo = config.ppo
+    sizes = {
+        "ppo.actor_hidden_dims": (actor_hidden, list(ppo.actor_hidden_dims)),
+        "ppo.critic_hidden_dims": (network_sizes(payload["critic_state_dict"])[0], list(ppo.critic_hidden_dims)),
+        "ppo.rnn_hidden_dim": (rnn_hidden, ppo.rnn_hidden_dim),
+        "ppo.rnn_num_layers": (rnn_layers, ppo.rnn_num_layers),
+    }
+    for key, (held, given) in sizes.items():
+        if held != given:
+            raise ConfigError(
+                f"resume: {path} holds a network with {key}={held}, not the {given} given",
+                fix=f"drop the {key} override (a resume trains the run's own network), or start a new run without "
+                "resume= to train another size",
+            )
