@@ -21,6 +21,7 @@ from wavelander.runtime import progress_lines
 from wavelander.runtime.progress_lines import Pace, ProgressLines, clock
 from wavelander.runtime.registry import run_stage
 from wavelander.stages.composition import stage_overrides
+from wavelander.training.trainer import NO_REWARD, reward_text
 
 TINY = [
     "ppo.num_envs=32",
@@ -108,3 +109,8 @@ def test_the_eta_comes_from_the_steps_timed_here(monkeypatch: pytest.MonkeyPatch
 
 def test_clock_reads_like_rich_time_columns() -> None:
     assert [clock(s) for s in (0.4, 61, 3723)] == ["0:00:00", "0:01:01", "1:02:03"]
+
+
+def test_the_mean_reward_never_prints_as_minus_zero() -> None:
+    assert [reward_text(value) for value in (-0.0, -0.04, 0.04, -0.06, 12.345)] == ["0.0", "0.0", "0.0", "-0.1", "12.3"]
+    assert reward_text(float("nan")) == NO_REWARD

@@ -83,6 +83,14 @@ NO_REWARD = "- (no episode has ended yet)"
 """The mean reward shown before any training episode has ended (rsl-rl averages finished episodes only)."""
 
 
+def reward_text(reward: float) -> str:
+    """The mean reward as the progress shows it: one decimal, and 0.0 for a small negative one (-0.0 reads as a
+    sign that means something)."""
+    if math.isnan(reward):
+        return NO_REWARD
+    return f"{round(reward, 1) + 0.0:.1f}"  # adding 0.0 turns -0.0 into 0.0
+
+
 class Trainer:
     """The per-iteration work around rsl-rl's loop: curriculum, validation, best checkpoint, progress."""
 
@@ -216,7 +224,7 @@ class Trainer:
             write.add_scalar("Validation/best_success", self.best_success, it)
         self.env.set_tilt_scale(self.curriculum.advance(it + 1))
         val = "-" if self.last_validation is None else f"{self.last_validation['success']:.2f}"
-        reward = NO_REWARD if math.isnan(summary["reward"]) else f"{summary['reward']:.1f}"
+        reward = reward_text(summary["reward"])
         sps = int(summary["steps_per_s"])
         self.completed = it + 1
         self.progress.update(self.task, completed=it + 1, reward=reward, val=val, sps=sps)
