@@ -4,6 +4,7 @@ resumable, with its best overrides in best.yaml and on one line."""
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import pytest
@@ -40,8 +41,12 @@ def test_a_two_trial_study_writes_best_yaml_and_logs_a_parent_run_with_a_child_p
     assert [t["state"] for t in trials] == ["COMPLETE", "COMPLETE"]
     best = yaml.safe_load((folder / "best.yaml").read_text())
     assert best["value"] == max(t["value"] for t in trials) and best["tuning"]["master_seed"] == 1000
-    assert f"(trial {best['trial']}): {best['line']}" in result.output
-    assert best["line"].startswith("eval.wait_calm.tilt_max=") and 0.03 <= float(best["line"].split("=")[1]) <= 0.12
+    key, value = best["line"].split("=")
+    assert key == "eval.wait_calm.tilt_max" and 0.03 <= float(value) <= 0.12 and len(value) > 8  # every digit
+    assert f"(trial {best['trial']}): {key}={float(value):.4g} (every digit in {folder / 'best.yaml'})" in result.output
+    assert value not in result.output
+    so_far = [line for line in result.output.splitlines() if "best so far" in line]
+    assert len(so_far) == 2 and all(re.search(r"best so far \d\.\d{4}$", line) for line in so_far), so_far
     evaluated = yaml.safe_load((Path(trials[1]["run_dir"]) / "evaluate" / "config.yaml").read_text())
     assert evaluated["seed"] == 1000 and evaluated["eval"]["seeds"] == 2
     client = mlflow.MlflowClient(isolated[1].split("=", 1)[1])
@@ -68,7 +73,8 @@ def test_a_rerun_extends_the_study_and_finishes_an_interrupted_trial(isolated: l
     (folder / "trials.json").write_text(json.dumps(record))
     again = runner.invoke(app, ["tune", *isolated, *SMALL, "--trials", "2"])
     assert again.exit_code == 0, again.output
-    assert f"trial 1 (2 of 2): {' '.join(trials[1]['overrides'])}" in again.output and "reused" in again.output
+    key, value = trials[1]["overrides"][0].split("=")
+    assert f"trial 1 (2 of 2): {key}={float(value):.4g}\n" in again.output and "reused" in again.output
 
 
 @pytest.mark.parametrize(

@@ -80,6 +80,13 @@ class Space:
         """Whether a trial trains a policy: some tuned key is not an evaluation key."""
         return any(not p.key.startswith("eval.") for p in self.parameters)
 
+    def shown(self, overrides: list[str]) -> str:
+        """A trial's overrides as tune prints them: sampled floats to 4 significant digits, which read at a glance
+        (trials.json and best.yaml keep every digit)."""
+        floats = {p.key for p in self.parameters if p.kind == "float"}
+        pairs = [override.split("=", 1) for override in overrides]
+        return " ".join(f"{key}={float(value):.4g}" if key in floats else f"{key}={value}" for key, value in pairs)
+
     def identity(self) -> str:
         """8 hex digits naming the study: its space and every fixed override that is not placement."""
         fixed = sorted(o for o in self.fixed if not o.startswith(PLACEMENT))

@@ -29,4 +29,7 @@ def run(config: RootConfig, ctx: RunContext, space: Space) -> None:
         )
     ctx.log_metrics({f"best_{config.tune.metric}": best["value"]})
     ctx.set_tags({"best_overrides": best["line"]})
-    ctx.console.print(f"best {config.tune.metric} {best['value']:.4f} (trial {best['trial']}): {best['line']}")
+    ctx.console.print(
+        f"best {config.tune.metric} {best['value']:.4f} (trial {best['trial']}): {space.shown(best['overrides'])} "
+        f"(every digit in {ctx.run_dir / BEST})"
+    )

@@ -209,7 +209,7 @@ def run_study(config: RootConfig, ctx: RunContext, space: Space) -> dict | None:
         trial_dir = _trial_dir(study_dir, overrides)
         record["run_dir"] = str(trial_dir)
         atomic.write_json(study_dir / TRIALS, {"trials": [*kept, record]})
-        ctx.console.print(f"trial {record['number']} ({finished + 1} of {tune.trials}): {' '.join(overrides)}")
+        ctx.console.print(f"trial {record['number']} ({finished + 1} of {tune.trials}): {space.shown(overrides)}")
         try:
             value = run_trial(config, ctx, space, overrides, trial_dir)
         except ConfigError as error:  # a sampled setting the config refuses: this trial fails, the study goes on
@@ -226,7 +226,8 @@ def run_study(config: RootConfig, ctx: RunContext, space: Space) -> dict | None:
         best = _write_best(study_dir, config, kept, space)
         failed = record.get("error", "no value (no cell has the metric)")
         shown = failed if math.isnan(value) else f"{tune.metric} {value:.4f}"
-        ctx.console.print(f"trial {record['number']}: {shown}; best so far {best['value'] if best else '-'}")
+        so_far = f"{best['value']:.4f}" if best else "-"
+        ctx.console.print(f"trial {record['number']}: {shown}; best so far {so_far}")
         failures = sum(t["state"] == "FAIL" for t in kept)
         if math.isnan(value) and failures >= tune.max_failures:
             raise FailureBudget(
