@@ -53,8 +53,10 @@ def plot_trajectories(trajectory: WaveTrajectory, title: str, path: str, calm_ti
             axis.plot(time, values[i], linewidth=0.8, label=f"seed {i}")
         axis.set_ylabel(label)
         axis.grid(alpha=0.3)
-    axes[3].axhspan(0.0, math.degrees(calm_tilt), color="teal", alpha=0.15, label=f"tilt <= {calm_tilt:.2f} rad")
+    calm = f"calm: tilt <= {math.degrees(calm_tilt):.1f} deg ({calm_tilt:.2f} rad)"
+    band = axes[3].axhspan(0.0, math.degrees(calm_tilt), color="teal", alpha=0.15, label=calm)
     axes[0].legend(loc="upper right", fontsize=7, ncol=min(shown, 4) + 1)
+    axes[3].legend(handles=[band], loc="upper right", fontsize=7)  # the seeds are named once, on the heave
     axes[3].set_xlabel("time (s)")
     figure.suptitle(title)
     figure.tight_layout()
