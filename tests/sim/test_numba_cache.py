@@ -1,5 +1,5 @@
 """The compiled kernels' cache never stops a run: a corrupt entry is compiled again, an unwritable cache folder
-means no cache."""
+means no cache; the first eval with an empty cache says it is compiling."""
 
 from __future__ import annotations
 
@@ -9,7 +9,10 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from wavelander.sim import kernels
+from wavelander.stages.evaluate import COMPILING
 
 CALL = (
     "import numpy as np; from wavelander.sim import kernels as k; out = np.zeros((1, 3, 3)); "
@@ -87,3 +90,27 @@ def test_a_changed_constant_of_another_module_reaches_the_cached_kernel(tmp_path
         for p in kernels._package_imports("wavelander.control.fused")
     }
     assert {"control/fused.py", "control/hover_thrust.py", "sim/kernels.py"} <= fused
+
+
+def test_first_compile_holds_until_a_kernel_is_cached_for_this_version(tmp_path: Path) -> None:
+    call = CALL.replace("print(out[0, 0, 0])", "print(k.first_compile())")
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
+    probe = [sys.executable, "-c", "from wavelander.sim import kernels as k; print(k.first_compile()); " + call]
+    first = subprocess.run(probe, capture_output=True, text=True, env=env, timeout=300)
+    assert first.stdout.split() == ["True", "False"], first.stderr  # before and after compiling one kernel
+    again = subprocess.run(probe, capture_output=True, text=True, env=env, timeout=300)
+    assert again.stdout.split() == ["False", "False"], again.stderr
+
+
+@pytest.mark.slow
+def test_the_first_eval_with_an_empty_cache_says_it_is_compiling_and_later_ones_do_not(tmp_path: Path) -> None:
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba"), "COLUMNS": "200"}
+    env.pop("MLFLOW_TRACKING_URI", None)
+    command = [sys.executable, "-m", "wavelander", "eval", "--seeds", "1", f"output_dir={tmp_path}"]
+    command += [f"tracking.uri=sqlite:///{tmp_path}/mlflow.db", "eval.strategies=[constant]"]
+    printed = []
+    for _ in range(2):
+        result = subprocess.run(command, capture_output=True, text=True, env=env, timeout=600)
+        assert result.returncode == 0, result.stderr
+        printed.append(result.stdout + result.stderr)
+    assert printed[0].count(COMPILING) == 1 and COMPILING not in printed[1]

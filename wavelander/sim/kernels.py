@@ -28,6 +28,8 @@ CACHE_DIR = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "
 """Where the compiled kernels are cached unless NUMBA_CACHE_DIR says otherwise: a user folder, not numba's default
 beside the module, which writes into an installed package; `pip uninstall` leaves those files behind, and the
 leftover folder then shadows a later editable install."""
+CACHE_INDEXES: list[Path] = []
+"""The cache index file of every kernel decorated so far with a cache (numba writes it on the first compile)."""
 
 
 def jit(function: F) -> F:
@@ -48,7 +50,15 @@ def jit(function: F) -> F:
         config.CACHE_DIR = chosen
     if cache:
         _recompile_bad_entries(compiled._cache)
+        CACHE_INDEXES.append(Path(compiled._cache._cache_file._index_path))
     return cast(F, compiled)
+
+
+def first_compile() -> bool:
+    """Whether no kernel decorated so far has been compiled into the cache (a first run on this machine or with
+    this package version): the run then spends about a minute compiling before its first episode, which is worth
+    saying. False without a writable cache (every run compiles, so there is nothing first about it)."""
+    return bool(CACHE_INDEXES) and not any(index.is_file() for index in CACHE_INDEXES)
 
 
 @functools.cache

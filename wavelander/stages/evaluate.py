@@ -20,7 +20,11 @@ from wavelander.landing.policy import ExportedPolicy, PolicyChoice, choose_polic
 from wavelander.policies import SHIPPED
 from wavelander.runtime.run_context import RunContext
 from wavelander.runtime.terminal import print_markdown
+from wavelander.sim.kernels import first_compile
 from wavelander.stages.eval_shards import ShardsUnfinished, run_sharded
+
+COMPILING = "compiling the simulator's kernels (first run only, up to a minute)"
+"""Said before the first episode when no kernel is cached yet, so that the wait does not read as a hang."""
 
 
 def _flies_policy(config: RootConfig) -> bool:
@@ -119,6 +123,8 @@ def run(config: RootConfig, ctx: RunContext, policy: ExportedPolicy | None = Non
         ctx.console.print(f"resuming {config.resume}: {len(done)} of {total} episodes kept, flying the others")
         ctx.set_tags({"resumed_from": str(Path(config.resume).resolve())})
     resume.write_plan(out, plan)
+    if first_compile():
+        ctx.console.print(COMPILING)
     try:
         if config.eval.shards > 1:
             rows, traces, wall = run_sharded(config, out, ctx, done, plan, expected)
