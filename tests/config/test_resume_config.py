@@ -7,6 +7,7 @@ import shlex
 from pathlib import Path
 
 import pytest
+import torch
 import yaml
 from helpers.policies import write_policy
 from typer.testing import CliRunner
@@ -20,12 +21,29 @@ from wavelander.evaluation import resume
 runner = CliRunner()
 
 
+def _network(hidden: list[int], rnn_hidden: int, rnn_layers: int) -> dict[str, torch.Tensor]:
+    """Weights of the shapes an actor or critic of these sizes holds (what a resume's network check reads)."""
+    state = {f"mlp.{2 * index}.weight": torch.zeros(size, 1) for index, size in enumerate([*hidden, 1])}
+    state.update({f"rnn.rnn.weight_hh_l{k}": torch.zeros(3 * rnn_hidden, rnn_hidden) for k in range(rnn_layers)})
+    return state
+
+
 def _interrupted(monkeypatch: pytest.MonkeyPatch, stage, arguments: list[str]) -> Path:
-    """A run folder as an interrupted run leaves it (the stage raises KeyboardInterrupt at once)."""
+    """A run folder as an interrupted run leaves it (the stage raises KeyboardInterrupt at once after writing a
+    checkpoint of the config's network sizes)."""
 
     def interrupted(config, ctx, **options) -> None:
         (ctx.run_dir / "checkpoints").mkdir()
-        (ctx.run_dir / "checkpoints" / "model_0.pt").write_bytes(b"")
+        ppo = config.ppo
+        torch.save(
+            {
+                "actor_state_dict": _network(list(ppo.actor_hidden_dims), ppo.rnn_hidden_dim, ppo.rnn_num_layers),
+                "critic_state_dict": _network(list(ppo.critic_hidden_dims), ppo.rnn_hidden_dim, ppo.rnn_num_layers),
+                "iter": 0,
+                "infos": {},
+            },
+            ctx.run_dir / "checkpoints" / "model_0.pt",
+        )
         raise KeyboardInterrupt
 
     monkeypatch.setattr(stage, "run", interrupted)

@@ -82,7 +82,7 @@ def test_two_processes_hold_the_same_weights_after_every_update_and_write_one_ru
     runs = list((tmp_path / "two" / "train").iterdir())
     assert len(runs) == 1  # rank 1 made no folder of its own
     assert [line for line in result.stdout.splitlines() if line.startswith("run folder:")] == [f"run folder: {runs[0]}"]
-    assert result.stderr.count("train iteration 2/2") == 1  # only rank 0 reports
+    assert result.stderr.count("(2/2 done)") == 1  # only rank 0 reports
     full = stage_overrides("train", [*isolated, *TINY, "ppo.max_iterations=2", "run_name=one"])
     alone = run_stage("train", compose(full), full)
     assert files(runs[0]) == files(alone)
