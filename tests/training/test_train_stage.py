@@ -52,6 +52,7 @@ def test_two_iterations_through_the_cli_log_to_mlflow_and_export(tmp_path: Path,
     run_dir = next((tmp_path / "train").iterdir())
     exported = run_dir / "exported"
     assert (exported / "policy.pt").is_file() and (exported / "policy.onnx").is_file()
+    assert not (run_dir / "checkpoints" / "git").exists()  # provenance.json holds the commit; no empty git/ folder
     meta = json.loads((exported / "policy.json").read_text())
     assert meta["observation"] == ["h", "hdot", "tilt", "tilt_rate"] and meta["action_clip"] == 0.45
     assert meta["control_dt"] == 0.02 and meta["rnn_hidden_dim"] == 64 and meta["obs_size"] == 4

@@ -60,6 +60,11 @@ class IterationLogger(Logger):
         if flush is not None:
             flush()
 
+    def _store_code_state(self) -> list[str]:
+        """Nothing: the run's provenance.json records the git commit and dirty flag, so rsl-rl's git/ folder of
+        per-repository diffs is not written (it stayed empty, the package being no repository it looks in)."""
+        return []
+
 
 class WavelanderRunner(OnPolicyRunner):
     """OnPolicyRunner whose checkpoints carry wavelander's training state (`state()`) and what a resume needs to
@@ -92,7 +97,6 @@ class WavelanderRunner(OnPolicyRunner):
             gpu_global_rank=self.gpu_global_rank,
             device=self.device,
         )
-        self.logger.git_status_repos = []
         self.continued = False
         """Whether the last full load restored a continuation state (a checkpoint from before it has none)."""
 
