@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import fcntl
 import importlib.util
 import os
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -26,3 +28,25 @@ def isolated(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> list[str]:
     """Overrides that send run folders and the SQLite MLflow store into a temporary folder."""
     monkeypatch.delenv("MLFLOW_TRACKING_URI", raising=False)
     return [f"output_dir={tmp_path}", f"tracking.uri=sqlite:///{tmp_path}/mlflow.db"]
+
+
+@pytest.fixture(autouse=True)
+def machine_share(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
+    """Real-time tests (marker `realtime`: a MAVLink endpoint and its client stepping in wall-clock time) get the
+    machine to themselves under pytest-xdist: every test holds a shared lock on a file the workers share, a
+    real-time one the exclusive lock, taken behind a turnstile so the other worker's next tests cannot starve it.
+    Without xdist (one process) the locks are uncontended."""
+    root = tmp_path_factory.getbasetemp().parent  # the workers' basetemps sit side by side in one folder
+    realtime = request.node.get_closest_marker("realtime") is not None
+    with open(root / "machine.lock", "a") as machine, open(root / "turnstile.lock", "a") as turnstile:
+        fcntl.flock(turnstile, fcntl.LOCK_EX)
+        if realtime:
+            fcntl.flock(machine, fcntl.LOCK_EX)
+            fcntl.flock(turnstile, fcntl.LOCK_UN)
+        else:
+            fcntl.flock(turnstile, fcntl.LOCK_UN)
+            fcntl.flock(machine, fcntl.LOCK_SH)
+        try:
+            yield
+        finally:
+            fcntl.flock(machine, fcntl.LOCK_UN)

@@ -39,6 +39,8 @@ from wavelander.deploy.sim_session import build_endpoint
 from wavelander.deploy.telemetry_messages import ned_to_geodetic
 from wavelander.errors import ConfigError
 
+pytestmark = pytest.mark.realtime  # a MAVLink endpoint in wall-clock time: the machine to itself (conftest)
+
 M = mavlink
 MAVSDK_VELOCITY_NED = 0x09C7
 """What MAVSDK's Offboard.set_velocity_ned sends: velocity and yaw."""

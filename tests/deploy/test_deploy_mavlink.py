@@ -24,6 +24,8 @@ from wavelander.config.deploy import DeployConfig  # noqa: E402
 from wavelander.deploy.node import build_node  # noqa: E402
 from wavelander.deploy.sim_session import build_endpoint  # noqa: E402
 
+pytestmark = pytest.mark.realtime  # a MAVLink endpoint in wall-clock time: the machine to itself (conftest)
+
 
 @pytest.fixture(scope="module")
 def policy_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
