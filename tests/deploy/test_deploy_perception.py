@@ -187,6 +187,7 @@ def mavlink_flight(folder: str) -> dict:
 
 
 @pytest.mark.slow
+@pytest.mark.realtime  # a MAVLink loop on rendered frames in wall-clock time: the machine to itself (conftest)
 def test_mavlink_in_the_loop_lands_on_tags_from_rendered_frames(tmp_path):
     pytest.importorskip("pupil_apriltags")
     pytest.importorskip("pymavlink")
