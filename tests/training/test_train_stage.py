@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 import torch
+from helpers.training import TINY
 from mlflow.tracking import MlflowClient
 from typer.testing import CliRunner
 from wavelander.cli.main import app
@@ -18,19 +19,6 @@ from wavelander.runtime.registry import run_stage
 from wavelander.stages.composition import stage_overrides
 from wavelander.training.checkpoint import load_checkpoint, periodic_checkpoints
 from wavelander.training.trainer import Trainer
-
-TINY = [
-    "ppo.num_envs=32",
-    "ppo.num_steps_per_env=8",
-    "ppo.num_mini_batches=2",
-    "ppo.num_learning_epochs=1",
-    "ppo.validation_episodes=16",
-    "ppo.validation_waves=[]",
-    "ppo.validation_interval=1",
-    "ppo.save_interval=1",
-    "env.episode_length_s=0.1",
-]
-"""A training run small enough for the default test run (seconds)."""
 
 
 def train(isolated: list[str], *overrides: str) -> Path:

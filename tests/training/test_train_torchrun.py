@@ -13,6 +13,7 @@ from pathlib import Path
 
 import pytest
 import torch
+from helpers.training import TINY as TRAINING_TINY
 from mlflow.tracking import MlflowClient
 from typer.testing import CliRunner
 from wavelander.cli.main import app
@@ -23,18 +24,7 @@ from wavelander.stages.composition import stage_overrides
 from wavelander.training.checkpoint import load_checkpoint
 from wavelander.training.resume import CONTINUATION, PEERS, own_state
 
-TINY = [
-    "device=cpu",
-    "ppo.num_envs=32",
-    "ppo.num_steps_per_env=8",
-    "ppo.num_mini_batches=2",
-    "ppo.num_learning_epochs=1",
-    "ppo.validation_episodes=16",
-    "ppo.validation_waves=[]",
-    "ppo.validation_interval=1",
-    "ppo.save_interval=1",
-    "env.episode_length_s=0.1",
-]
+TINY = ["device=cpu", *TRAINING_TINY]
 """Seconds of training per process; a validation round and a checkpoint every iteration, so that rank 1 waits for
 rank 0's round every time."""
 PROBE = Path(__file__).resolve().parents[1] / "helpers" / "ranked_weights.py"
