@@ -207,3 +207,32 @@ def test_touchdown_outcome_keeps_the_tilt_at_contact_after_the_env_resets() -> N
     contact_tilt = extras["outcome"]["tilt"][touched]
     assert not torch.allclose(contact_tilt, _true_tilt(env)[touched])
     assert torch.all((contact_tilt - tilt_before[touched]).abs() < 0.05)
+
+
+def test_the_critic_sees_the_pads_coming_tilt_and_without_foresight_it_is_the_papers_critic() -> None:
+    """env.critic_foresight_s appends the pad's multisine tilt every 0.1 s ahead to the critic's input and changes
+    nothing else; with no OU noise and no smoothing it is the tilt the pad then has (the wave model lags it by one
+    wave step, 10 ms), and it says more about that tilt than the tilt now does."""
+    calm = ["wave=60deg", "wave.ou_sigma_min=0", "wave.ou_sigma_max=0", "wave.smoothing_alpha=1"]
+    calm += ["env.init_height_min=1.5", "env.episode_length_s=30"]
+    plain = LandingEnv(compose(calm), 256, seed=6)
+    ahead = LandingEnv(compose([*calm, "env.critic_foresight_s=1.0"]), 256, seed=6)
+    width = plain.get_observations()["critic"].shape[1]
+    assert ahead.get_observations()["critic"].shape[1] == width + 10
+    recorded, seen = [], []
+    for _ in range(60):
+        seen.append(ahead.get_observations()["critic"][:, 2])
+        recorded.append(ahead.get_observations()["critic"][:, width:])
+        obs, _, done, _ = ahead.step(torch.zeros(256, 1))
+        reference, _, _, _ = plain.step(torch.zeros(256, 1))
+        assert not done.any()
+        assert torch.equal(obs["critic"][:, :width], reference["critic"]) and torch.equal(
+            obs["policy"], reference["policy"]
+        )
+    for horizon in (1, 5, 10):  # 0.1, 0.5 and 1.0 s ahead: 5, 25 and 50 control steps
+        later = 5 * horizon
+        predicted = torch.stack([recorded[k][:, horizon - 1] for k in range(60 - later)])
+        actual = torch.stack([seen[k + later] for k in range(60 - later)])
+        now = torch.stack(seen[: 60 - later])
+        error = (predicted - actual).abs().mean()
+        assert error < 0.01 and error < 0.2 * (now - actual).abs().mean()

@@ -68,3 +68,35 @@ def test_train_init_from_shipped_starts_from_its_actor(tmp_path: Path, isolated:
     actor.load_state_dict(checkpoint["actor_state_dict"])
     exported = torch.jit.load(str(shipped_policy())).state_dict()
     torch.testing.assert_close(actor.state_dict()["mlp.4.weight"], exported["mlp.4.weight"], rtol=0, atol=1e-6)
+
+
+def test_a_critic_widened_for_foresight_values_as_before_and_scales_its_new_inputs() -> None:
+    """A start from a checkpoint whose critic saw fewer inputs (a run adding env.critic_foresight_s): the new
+    inputs get zero weight, so the critic's values are those of the checkpoint whatever they hold, and normaliser
+    statistics of the run's first observations; a critic with more inputs than the run's is refused."""
+    from rsl_rl.models import RNNModel
+
+    from wavelander.training.warm_start import widen_critic_input
+
+    def critic(inputs: int) -> RNNModel:
+        obs = TensorDict({"critic": torch.zeros(1, inputs)}, batch_size=[1])
+        kwargs = {**actor_kwargs(ARCH), "hidden_dims": [32, 16], "distribution_cfg": None}
+        return RNNModel(obs, {"critic": ["critic"]}, "critic", 1, **kwargs)
+
+    torch.manual_seed(0)
+    old, new = critic(15), critic(25)
+    old.obs_normalizer.update(torch.randn(512, 15) * 3 + 1)
+    first = torch.cat([torch.randn(512, 15), 0.5 + 0.2 * torch.randn(512, 10)], dim=1)
+    new.load_state_dict(widen_critic_input(old.state_dict(), first))
+    state = torch.randn(8, 15)
+    for extra in (torch.zeros(8, 10), 5 * torch.randn(8, 10)):
+        old.reset(), new.reset()
+        values_old = old(TensorDict({"critic": state}, batch_size=[8]))
+        values_new = new(TensorDict({"critic": torch.cat([state, extra], dim=1)}, batch_size=[8]))
+        torch.testing.assert_close(values_new, values_old, rtol=0, atol=1e-6)
+    scaled = new.obs_normalizer(first)[:, 15:]
+    assert scaled.mean().abs() < 1e-3 and (scaled.std(0) - 1).abs().max() < 0.1
+    unchanged = old.state_dict()
+    assert widen_critic_input(unchanged, torch.zeros(4, 15)) is unchanged
+    with pytest.raises(CheckpointError, match="critic sees 25 inputs, this run's 15"):
+        widen_critic_input(new.state_dict(), torch.zeros(4, 15))

@@ -17,6 +17,8 @@ from wavelander.config.fields import bounded
 
 OBSERVATION_KINDS = ("paper", "attitude")
 """The actor's observation kinds (landing/observation.py builds each)."""
+CRITIC_FORESIGHT_STEP_S = 0.1
+"""Spacing, in seconds, of the pad's future tilts in the critic's input (EnvConfig.critic_foresight_s)."""
 
 
 @dataclass
@@ -85,6 +87,13 @@ class EnvConfig:
     """The actor's observation: paper, [h, hdot, tilt, tilt_rate] (the paper's); attitude, the same four followed by
     the pad's roll, pitch, roll rate and pitch rate (the exported policy records which in policy.json, and every
     consumer builds that one)."""
+
+    critic_foresight_s: float = bounded(0.0, ge=0.0, le=5.0)
+    """Horizon, in seconds, of the pad's near future the critic sees (the actor never does): the resultant tilt of
+    the deterministic multisine, sqrt(roll^2 + pitch^2), every CRITIC_FORESIGHT_STEP_S = 0.1 s up to this horizon,
+    appended to the critic's privileged state. The value function is not deployed, and a critic that knows whether a
+    calm window is coming scores the policy's timing with less noise. 0: none (the paper's critic). A start from a
+    checkpoint with a narrower critic input gets the new inputs at zero weight (its values unchanged at first)."""
 
     def check(self) -> tuple[list[str], str] | None:
         """Cross-field consistency: ranges must not be inverted; every drawn vehicle must be able to hover."""

@@ -31,11 +31,11 @@ Model, per environment:
 Observations: "policy" is the env.observation kind of the shared build_observation ([h, hdot, tilt, tilt_rate], the
 paper's, or with the pad's roll, pitch and their rates after them) plus Gaussian noise (the actor's input); "critic"
 is the same observation without noise plus privileged state (pad roll, pitch, heave and heave rate, UAV speed, tau,
-delay, the commands still in the delay buffer), because the value function is not deployed and estimates better from
-the true state. Envs reset inside the step that ends their episode, so the returned observation is the next
-episode's first; extras["final_obs"] holds the ended rows' last observations (policy and critic, in done.nonzero()
-order, with the same noise draw as their next first one) for consumers that bootstrap or report them
-(wavelander.gym).
+delay, the commands still in the delay buffer and, with env.critic_foresight_s, the pad's multisine tilt over the
+next seconds), because the value function is not deployed and estimates better from the true state. Envs reset
+inside the step that ends their episode, so the returned observation is the next episode's first; extras["final_obs"]
+holds the ended rows' last observations (policy and critic, in done.nonzero() order, with the same noise draw as
+their next first one) for consumers that bootstrap or report them (wavelander.gym).
 
 Randomness: per-episode draws (wave parameters, initial state, delay, mass, damping) come from a NumPy generator,
 per-step draws (OU noise, observation noise) from a torch generator, both seeded from the env's seed, so a seeded
@@ -56,6 +56,7 @@ import torch
 from rsl_rl.env import VecEnv
 from tensordict import TensorDict
 
+from wavelander.config.env import CRITIC_FORESIGHT_STEP_S
 from wavelander.config.root import RootConfig
 from wavelander.landing.attitude import gear_clearance, quat_from_roll_pitch
 from wavelander.landing.command import limit_command
@@ -138,6 +139,8 @@ class LandingEnv(VecEnv):
         self.obs_size = observation_size(config.env.observation)
         noise_std = [config.env.obs_noise_height] * 2 + [config.env.obs_noise_attitude] * (self.obs_size - 2)
         self.noise_scale = torch.tensor(noise_std, device=device)
+        horizons = round(config.env.critic_foresight_s / CRITIC_FORESIGHT_STEP_S)
+        self.foresight = torch.arange(1, horizons + 1, device=device) * CRITIC_FORESIGHT_STEP_S
         params = multisine.sample_params(config.wave, self.rng, n, tilt_scale).to_torch(device)
         self.wave_params = params
         self.wave_state = multisine.initial_state(params)
@@ -238,6 +241,7 @@ class LandingEnv(VecEnv):
                 self.tau[:, None],
                 self.delay[:, None].float(),
                 self.commands,
+                self._future_tilt(),
             ],
             dim=1,
         )
@@ -246,6 +250,15 @@ class LandingEnv(VecEnv):
             batch_size=[self.num_envs],
             device=self.device,
         )
+
+    def _future_tilt(self) -> torch.Tensor:
+        """[B, F] resultant tilt of the pads' deterministic multisine at the critic's foresight horizons (F may be 0):
+        the part of the motion a wave model knows ahead; the OU noise and the smoothing are left out."""
+        p = self.wave_params
+        t = self.wave_state.t[:, None] + self.foresight[None, :]
+        angle = p.omega[:, None, None, :] * t[:, :, None, None] + p.phase[:, None, 1:, :]
+        roll_pitch = (p.amplitude[:, None, 1:, :] * torch.sin(angle)).sum(-1)
+        return roll_pitch.norm(dim=-1)
 
     def _episode_log(
         self, done: torch.Tensor, contact: torch.Tensor, tilt: torch.Tensor, hdot: torch.Tensor

@@ -31,6 +31,7 @@ from wavelander.runtime.run_context import RunContext
 from wavelander.training.checkpoint import (
     BEST,
     CHECKPOINT_DIR,
+    load_checkpoint,
     periodic_checkpoints,
     periodic_iteration,
     resolve_checkpoint,
@@ -47,7 +48,7 @@ from wavelander.training.validation import (
     wait_calm,
     without_command_limit,
 )
-from wavelander.training.warm_start import exported_policy_file, load_exported_actor
+from wavelander.training.warm_start import exported_policy_file, load_exported_actor, widen_critic_input
 
 
 def runner_config(config: RootConfig) -> dict[str, Any]:
@@ -199,7 +200,9 @@ class Trainer:
             self.ctx.set_tags({"initialised_from": str(exported.resolve())})
             return
         checkpoint = resolve_checkpoint(source, self.config, prefer_best=True)
-        self.runner.load(str(checkpoint), load_cfg={"actor": True, "critic": True})
+        payload = load_checkpoint(checkpoint)
+        critic = widen_critic_input(payload["critic_state_dict"], self.env.get_observations()["critic"])
+        self.runner.alg.load({**payload, "critic_state_dict": critic}, {"actor": True, "critic": True}, strict=True)
         self.runner.current_learning_iteration = 0
         self.ctx.set_tags({"initialised_from": str(checkpoint.resolve())})
 

@@ -5,6 +5,9 @@ deployment needs, and all that is kept. `init_from=<policy folder>` (or `init_fr
 into the new run's actor; the critic, the action noise (ppo.init_noise_std), the optimiser, the iteration count and
 the curriculum start afresh. A fine-tune from an export therefore wants a smaller initial noise than training from
 scratch, or the first iterations explore far from the policy it starts from.
+
+A start from a training checkpoint whose critic saw fewer inputs (a run that adds env.critic_foresight_s) widens the
+critic's input layer (`widen_critic_input`) instead of refusing it.
 """
 
 from __future__ import annotations
@@ -65,3 +68,29 @@ def load_exported_actor(actor: nn.Module, policy_file: Path) -> None:
             f"{policy_file} lacks actor weights {sorted(missing)[:3]}", fix="export the policy with this version"
         )
     actor.load_state_dict({**target, **renamed})
+
+
+def widen_critic_input(state: dict[str, torch.Tensor], observations: torch.Tensor) -> dict[str, torch.Tensor]:
+    """A checkpoint's critic weights for this run's wider critic input: the inputs it lacks (at the end, as
+    env.critic_foresight_s appends them) get zero weight in the first layer, so its values are unchanged at first,
+    and normaliser statistics from `observations` (the run's first critic observations, [N, inputs]) so that they
+    arrive at unit scale. A critic with more inputs than the run's is a CheckpointError."""
+    first = "rnn.rnn.weight_ih_l0" if "rnn.rnn.weight_ih_l0" in state else "mlp.0.weight"
+    have, want = int(state[first].shape[1]), int(observations.shape[1])
+    if have == want:
+        return state
+    if have > want:
+        raise CheckpointError(
+            f"the checkpoint's critic sees {have} inputs, this run's {want}",
+            fix="start with the checkpoint's env settings (env.critic_foresight_s, env.observation)",
+        )
+    extra = observations[:, have:].to(state[first].device)
+    mean = extra.mean(0, keepdim=True)
+    var = extra.var(0, unbiased=False, keepdim=True)
+    weight = state[first]
+    widened = dict(state)
+    widened[first] = torch.cat([weight, weight.new_zeros(weight.shape[0], want - have)], dim=1)
+    widened["obs_normalizer._mean"] = torch.cat([state["obs_normalizer._mean"], mean], dim=1)
+    widened["obs_normalizer._var"] = torch.cat([state["obs_normalizer._var"], var], dim=1)
+    widened["obs_normalizer._std"] = torch.cat([state["obs_normalizer._std"], var.sqrt()], dim=1)
+    return widened
