@@ -5,6 +5,7 @@ from __future__ import annotations
 import fcntl
 import importlib.util
 import os
+import shutil
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -23,10 +24,24 @@ if importlib.util.find_spec("wavelander.cli") is None:
     )
 
 
+@pytest.fixture(scope="session")
+def empty_store(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """An MLflow SQLite store that MLflow itself created and migrated, with no runs: creating one takes MLflow about
+    3 s of schema migrations, so each worker makes it once and `isolated` starts every test from a copy (a store a
+    user has used before, as any second run meets). Tests of a store's creation make their own."""
+    from mlflow.tracking import MlflowClient
+
+    path = tmp_path_factory.mktemp("empty-store") / "mlflow.db"
+    MlflowClient(tracking_uri=f"sqlite:///{path}").search_experiments()
+    return path
+
+
 @pytest.fixture
-def isolated(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> list[str]:
-    """Overrides that send run folders and the SQLite MLflow store into a temporary folder."""
+def isolated(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, empty_store: Path) -> list[str]:
+    """Overrides that send run folders and the SQLite MLflow store (a copy of `empty_store`) into a temporary
+    folder."""
     monkeypatch.delenv("MLFLOW_TRACKING_URI", raising=False)
+    shutil.copyfile(empty_store, tmp_path / "mlflow.db")
     return [f"output_dir={tmp_path}", f"tracking.uri=sqlite:///{tmp_path}/mlflow.db"]
 
 
