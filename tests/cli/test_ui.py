@@ -12,6 +12,8 @@ import time
 import urllib.request
 from pathlib import Path
 
+import pytest
+
 
 def _free_port() -> int:
     with socket.socket() as probe:
@@ -42,6 +44,7 @@ def _tree(root: int) -> list[tuple[bytes, bytes]]:
     return found
 
 
+@pytest.mark.slow
 def test_ui_serves_the_runs_store(tmp_path: Path) -> None:
     port = _free_port()
     command = [sys.executable, "-c", "from wavelander.cli.main import main; main()", "ui", f"output_dir={tmp_path}"]

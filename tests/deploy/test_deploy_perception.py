@@ -197,6 +197,7 @@ def test_mavlink_in_the_loop_lands_on_tags_from_rendered_frames(tmp_path):
     assert summary["touchdown"]["success"]
 
 
+@pytest.mark.slow
 def test_render_stage_lands_through_rendered_frames_and_writes_an_mp4(tmp_path):
     pytest.importorskip("pupil_apriltags")
     imageio_ffmpeg = pytest.importorskip("imageio_ffmpeg")

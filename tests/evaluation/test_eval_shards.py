@@ -48,6 +48,7 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> tuple[list[str], Path, Pat
     return plan, one, sharded
 
 
+@pytest.mark.slow
 def test_two_submitit_local_shards_write_what_one_process_writes(runs: tuple[list[str], Path, Path]) -> None:
     _, one, sharded = runs
     assert _outputs(sharded) == _outputs(one)
@@ -57,6 +58,7 @@ def test_two_submitit_local_shards_write_what_one_process_writes(runs: tuple[lis
     assert jobs["seeds"] == [[0], [1, 2]] and jobs["launcher"] == "submitit_local"
 
 
+@pytest.mark.slow
 def test_a_killed_shards_episodes_and_the_rest_are_finished_by_resume(
     runs: tuple[list[str], Path, Path], tmp_path: Path
 ) -> None:
@@ -76,6 +78,7 @@ def test_a_killed_shards_episodes_and_the_rest_are_finished_by_resume(
     assert _outputs(sharded) == _outputs(one)
 
 
+@pytest.mark.slow
 def test_a_shard_row_that_differs_from_episodes_csv_is_refused(
     runs: tuple[list[str], Path, Path], tmp_path: Path
 ) -> None:
@@ -95,6 +98,7 @@ def test_a_shard_row_that_differs_from_episodes_csv_is_refused(
     assert "; fix: delete the line that is not the result" in line
 
 
+@pytest.mark.slow
 def test_a_failed_shard_ends_the_run_with_the_resume_line_and_resume_finishes_it(
     runs: tuple[list[str], Path, Path], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:

@@ -64,6 +64,7 @@ SLEEPER = """
 """
 
 
+@pytest.mark.slow
 def test_sigterm_ends_the_run_killed_in_the_folder_and_in_mlflow(tmp_path: Path) -> None:
     process = _python(SLEEPER, str(tmp_path))
     _wait_for(tmp_path / "ready")
@@ -89,6 +90,7 @@ STARTER = """
 """
 
 
+@pytest.mark.slow
 def test_commands_started_together_on_a_fresh_store_each_get_their_run(tmp_path: Path) -> None:
     processes = [_python(STARTER, str(tmp_path), str(i)) for i in range(3)]
     assert [p.wait(timeout=300) for p in processes] == [0, 0, 0]

@@ -57,6 +57,7 @@ def test_a_missing_policy_is_a_one_line_error_naming_an_option_that_exists(
     assert "--policy" in result.stderr
 
 
+@pytest.mark.slow
 def test_sim_mavlink_stops_its_rendering_thread_when_the_node_fails(tmp_path: Path, offscreen_gl: None) -> None:
     pytest.importorskip("pupil_apriltags")
     pytest.importorskip("pymavlink")

@@ -8,6 +8,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+import pytest
 import torch
 from typer.testing import CliRunner
 from wavelander.cli.main import app
@@ -57,6 +58,7 @@ def test_the_gym_face_has_the_configured_observation_size() -> None:
     assert env.single_observation_space.shape == (8,) and obs.shape == (4, 8)
 
 
+@pytest.mark.slow
 def test_an_attitude_policy_trains_exports_and_flies_in_mujoco(tmp_path: Path, isolated: list[str]) -> None:
     tiny = ["ppo.num_envs=32", "ppo.num_steps_per_env=8", "ppo.num_mini_batches=2", "ppo.num_learning_epochs=1"]
     tiny += ["ppo.validation_episodes=16", "ppo.validation_waves=[]", "ppo.max_iterations=1", "run_name=t"]

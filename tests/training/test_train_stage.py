@@ -124,6 +124,7 @@ def test_an_interrupted_run_keeps_its_checkpoints_and_resumes(
     assert [p.name for p in periodic_checkpoints(resumed)] == ["model_1.pt", "model_2.pt"]
 
 
+@pytest.mark.slow
 def test_selecting_on_the_bounds_exports_the_candidate_with_the_best_mean_bound_success(isolated: list[str]) -> None:
     run = train(
         isolated,

@@ -57,6 +57,7 @@ def files(run_dir: Path) -> list[str]:
     return sorted(str(path.relative_to(run_dir)) for path in run_dir.rglob("*") if path.is_file())
 
 
+@pytest.mark.slow
 def test_two_processes_hold_the_same_weights_after_every_update_and_write_one_run(
     tmp_path: Path, isolated: list[str]
 ) -> None:

@@ -13,6 +13,7 @@ from wavelander.cli.main import app
 SMALL = ["eval.strategies=[wait_calm]", "eval.vehicles=[cf2]", "eval.waves=[30deg]", "eval.threads=1", "--seeds", "1"]
 
 
+@pytest.mark.slow
 def test_a_metric_no_trial_can_give_stops_the_study_at_its_failure_budget(isolated: list[str], tmp_path: Path) -> None:
     never_lands = ["eval.time_limit_s=0.2", "tune.metric=mean_impact_speed", "tune.max_failures=2", "--trials", "5"]
     result = CliRunner().invoke(
