@@ -45,7 +45,9 @@ def measure_env(device: str, envs: int, out: Path) -> None:
 
 def train_rates(log: Path) -> list[int]:
     """samples/s of each iteration, from `train`'s plain progress lines."""
-    return [int(m.group(1)) for m in re.finditer(r"train iteration \d+/\d+: (\d+) samples/s", log.read_text())]
+    return [
+        int(m.group(1)) for m in re.finditer(r"train iteration \d+ \(\d+/\d+ done\): (\d+) samples/s", log.read_text())
+    ]
 
 
 def flew_the_same(runs: list[Path]) -> tuple[bool, int]:
