@@ -254,11 +254,9 @@ class LandingEnv(VecEnv):
     def _future_tilt(self) -> torch.Tensor:
         """[B, F] resultant tilt of the pads' deterministic multisine at the critic's foresight horizons (F may be 0):
         the part of the motion a wave model knows ahead; the OU noise and the smoothing are left out."""
-        p = self.wave_params
-        t = self.wave_state.t[:, None] + self.foresight[None, :]
-        angle = p.omega[:, None, None, :] * t[:, :, None, None] + p.phase[:, None, 1:, :]
-        roll_pitch = (p.amplitude[:, None, 1:, :] * torch.sin(angle)).sum(-1)
-        return roll_pitch.norm(dim=-1)
+        t = self.wave_state.t
+        ahead = [multisine.multisine(self.wave_params, t + h)[:, 1:].norm(dim=-1) for h in self.foresight]
+        return torch.stack(ahead, dim=1) if ahead else t.new_zeros(self.num_envs, 0)
 
     def _episode_log(
         self, done: torch.Tensor, contact: torch.Tensor, tilt: torch.Tensor, hdot: torch.Tensor
