@@ -11,3 +11,10 @@ TINY = [
     "ppo.save_interval=1",
     "env.episode_length_s=0.1",
 ]
+
+
+def with_settings(budget: list[str], *settings: str) -> list[str]:
+    """budget with each `key=value` of settings in place of that key's entry (after the rest where budget has none):
+    the CLI refuses a key given twice."""
+    keys = {setting.split("=", 1)[0] for setting in settings}
+    return [entry for entry in budget if entry.split("=", 1)[0] not in keys] + list(settings)

@@ -13,6 +13,8 @@ import sys
 from pathlib import Path
 
 import pytest
+from helpers.training import TINY as TRAINING_TINY
+from helpers.training import with_settings
 from PIL import Image
 from rich.console import Console
 
@@ -23,18 +25,7 @@ from wavelander.runtime.registry import run_stage
 from wavelander.stages.composition import stage_overrides
 from wavelander.training.trainer import NO_REWARD, reward_text
 
-TINY = [
-    "ppo.num_envs=32",
-    "ppo.num_steps_per_env=8",
-    "ppo.num_mini_batches=2",
-    "ppo.num_learning_epochs=1",
-    "ppo.validation_episodes=16",
-    "ppo.validation_waves=[30deg]",
-    "ppo.validation_interval=2",
-    "ppo.save_interval=1",
-    "ppo.max_iterations=3",
-    "env.episode_length_s=0.1",
-]
+TINY = with_settings(TRAINING_TINY, "ppo.validation_waves=[30deg]", "ppo.validation_interval=2", "ppo.max_iterations=3")
 
 
 def _logged(arguments: list[str], tmp_path: Path) -> str:
@@ -78,8 +69,8 @@ def test_a_redirected_eval_prints_progress_lines(tmp_path: Path) -> None:
 def test_in_a_log_train_prints_each_iteration_and_the_folder_has_its_curve(
     isolated: list[str], capsys: pytest.CaptureFixture[str]
 ) -> None:
-    long_episodes = [o for o in TINY if not o.startswith("env.episode_length_s=")] + ["env.episode_length_s=5"]
-    full = stage_overrides("train", [*isolated, *long_episodes, "ppo.validation_waves=[]"])
+    long_episodes = with_settings(TINY, "env.episode_length_s=5", "ppo.validation_waves=[]")
+    full = stage_overrides("train", [*isolated, *long_episodes])
     run_dir = run_stage("train", compose(full), full)
     err = capsys.readouterr().err
     lines = [line for line in err.splitlines() if line.startswith("train iteration ")]

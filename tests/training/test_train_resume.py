@@ -13,6 +13,8 @@ import onnx
 import onnx.numpy_helper
 import pytest
 import torch
+from helpers.training import TINY as TRAINING_TINY
+from helpers.training import with_settings
 from mlflow.tracking import MlflowClient
 from typer.testing import CliRunner
 from wavelander.cli.main import app
@@ -20,18 +22,7 @@ from wavelander.cli.main import app
 from wavelander.training.checkpoint import load_checkpoint, periodic_checkpoints
 from wavelander.training.trainer import Trainer
 
-TINY = [
-    "ppo.num_envs=32",
-    "ppo.num_steps_per_env=8",
-    "ppo.num_mini_batches=2",
-    "ppo.num_learning_epochs=1",
-    "ppo.validation_episodes=16",
-    "ppo.validation_waves=[]",
-    "ppo.validation_interval=1",
-    "ppo.save_interval=2",
-    "ppo.max_iterations=5",
-    "env.episode_length_s=0.1",
-]
+TINY = with_settings(TRAINING_TINY, "ppo.save_interval=2", "ppo.max_iterations=5")
 """Seconds of training; episodes of 5 steps in rollouts of 8, so episodes straddle every iteration's end, and a
 checkpoint every second iteration, so that an interrupt leaves iterations to train again."""
 
@@ -131,7 +122,7 @@ def test_a_finished_run_resumes_to_itself(tmp_path: Path, isolated: list[str]) -
 def test_a_resume_with_another_network_size_is_refused_before_any_folder_or_mlflow_run(
     tmp_path: Path, isolated: list[str]
 ) -> None:
-    one_iteration = [o for o in TINY if not o.startswith("ppo.max_iterations=")] + ["ppo.max_iterations=1"]
+    one_iteration = with_settings(TINY, "ppo.max_iterations=1")
     assert CliRunner().invoke(app, ["train", *isolated, *one_iteration, "run_name=small"]).exit_code == 0
     folder = next((tmp_path / "train").iterdir())
     recorded = (folder / "overrides.txt").read_text()

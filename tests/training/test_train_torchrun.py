@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 import torch
 from helpers.training import TINY as TRAINING_TINY
+from helpers.training import with_settings
 from mlflow.tracking import MlflowClient
 from typer.testing import CliRunner
 from wavelander.cli.main import app
@@ -142,8 +143,7 @@ def test_settings_torchrun_cannot_run_are_one_line_with_a_fix(
 ) -> None:
     for key, value in {"WORLD_SIZE": "2", "RANK": "0", "LOCAL_RANK": "0"}.items():
         monkeypatch.setenv(key, value)  # what torchrun sets in each process
-    rest = [o for o in TINY if o.split("=")[0] != setting.split("=")[0]]
-    result = CliRunner().invoke(app, ["train", *isolated, *rest, setting])
+    result = CliRunner().invoke(app, ["train", *isolated, *with_settings(TINY, setting)])
     assert result.exit_code == 2
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and expected in lines[0] and "; fix: " in lines[0], result.stderr
