@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+import importlib
+import shutil
+from pathlib import Path
+
 import pytest
 
 from wavelander.config import compose
-from wavelander.config.compose import GROUPS, available_options
+from wavelander.config.compose import GROUPS, available_options, config_dir
 from wavelander.errors import ConfigError
 
 
@@ -19,6 +23,20 @@ def test_every_preset_composes_and_validates(group: str, option: str) -> None:
         return
     node = config.eval.disturbance if group == "disturbance" else getattr(config, group)
     assert node.name == option
+
+
+def test_a_composed_config_is_the_callers_own_and_an_edited_preset_is_composed_afresh(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    conf = tmp_path / "conf"
+    shutil.copytree(config_dir(), conf)
+    monkeypatch.setattr(importlib.import_module("wavelander.config.compose"), "config_dir", lambda: conf)
+    mine = compose(["wave=60deg"])
+    mine.wave.tilt_bound_deg = 1.0
+    assert compose(["wave=60deg"]).wave.tilt_bound_deg == 60.0, "a caller's change does not reach the next caller"
+    preset = conf / "wave" / "60deg.yaml"
+    preset.write_text(preset.read_text().replace("tilt_bound_deg: 60.0", "tilt_bound_deg: 55.0"))
+    assert compose(["wave=60deg"]).wave.tilt_bound_deg == 55.0, "the edited preset, not the earlier composition"
 
 
 def test_reward_defaults_are_the_papers_table() -> None:

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import difflib
+import hashlib
 import re
 from importlib import resources
 from pathlib import Path
@@ -187,6 +189,31 @@ def to_config(cfg: DictConfig) -> RootConfig:
     return config
 
 
+def _presets_state() -> tuple[str, str]:
+    """conf/ and a digest of its YAML files' names and contents: what a composition reads besides its overrides."""
+    root = config_dir()
+    digest = hashlib.sha256()
+    for path in sorted(root.rglob("*.yaml")):
+        digest.update(path.relative_to(root).as_posix().encode() + b"\0" + path.read_bytes() + b"\0")
+    return str(root), digest.hexdigest()
+
+
+_COMPOSED: dict[tuple[tuple[str, ...], tuple[str, str]], RootConfig] = {}
+"""Configs composed in this process, by overrides and presets state (at most COMPOSED_KEPT)."""
+COMPOSED_KEPT = 256
+"""Compositions kept before the memo starts again (a tuning study composes one per trial)."""
+
+
 def compose(overrides: list[str] | tuple[str, ...] = ()) -> RootConfig:
-    """Compose and validate: the config every stage runs with."""
-    return to_config(compose_dict(list(overrides)))
+    """Compose and validate: the config every stage runs with.
+
+    Composition is a pure function of the overrides and conf/'s files, and Hydra takes about half a second per
+    call, so a process composes each distinct set once (an ablation plan composes the same presets for every
+    cell) and hands out copies; editing a preset composes afresh.
+    """
+    key = (tuple(overrides), _presets_state())
+    if key not in _COMPOSED:
+        if len(_COMPOSED) >= COMPOSED_KEPT:
+            _COMPOSED.clear()
+        _COMPOSED[key] = to_config(compose_dict(list(overrides)))
+    return copy.deepcopy(_COMPOSED[key])
