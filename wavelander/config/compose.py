@@ -40,8 +40,11 @@ def config_dir() -> Path:
 
 
 def register_schemas() -> None:
-    """Register the root schema so that conf/config.yaml's defaults list can extend it."""
-    ConfigStore.instance().store(name="wavelander_schema", node=RootConfig)
+    """Register the root schema so that conf/config.yaml's defaults list can extend it, once per process (storing
+    converts the whole dataclass tree, about 0.2 s)."""
+    store = ConfigStore.instance()
+    if "wavelander_schema.yaml" not in store.repo:
+        store.store(name="wavelander_schema", node=RootConfig)
 
 
 def available_options(group: str) -> list[str]:
