@@ -77,7 +77,6 @@ PARAMS = [
 def test_bad_input_is_one_line_a_non_zero_exit_and_touches_nothing(
     tmp_path: Path, isolated: list[str], arguments: list[str], message: str, dry_run: bool
 ) -> None:
-    (tmp_path / "mlflow.db").unlink()  # no store yet: a refused command must not leave one (files made are not checked)
     names = {"tmp": str(tmp_path), **_inputs(tmp_path)}
     earlier = tmp_path / "evaluate" / "earlier"
     earlier.mkdir(parents=True)

@@ -57,8 +57,9 @@ def _presets(group: str, names: list[str] | None, key: str) -> None:
 
 def _checkpoints(stage: str, config: RootConfig) -> None:
     """The checkpoints that resume=, init_from= and export's source name exist (a run folder, a checkpoint file or
-    an MLflow run id), and that the one resume= names holds the network the config gives, so that a typo fails in
-    one line before any run folder or MLflow run exists."""
+    an MLflow run id), that the one resume= names holds the network the config gives, and that export's is a
+    training checkpoint it can export, so that a typo fails in one line before any run folder or MLflow run
+    exists."""
     from wavelander.runtime import lock
     from wavelander.runtime.distributed import launched
     from wavelander.training.checkpoint import check_network, resolve_checkpoint
@@ -71,7 +72,9 @@ def _checkpoints(stage: str, config: RootConfig) -> None:
     if stage == "train" and config.init_from and exported_policy_file(config.init_from) is None:
         resolve_checkpoint(config.init_from, config, prefer_best=True)
     if stage == "export" and config.export.source:
-        resolve_checkpoint(config.export.source, config, prefer_best=True)
+        from wavelander.training.export import exportable_payload
+
+        exportable_payload(resolve_checkpoint(config.export.source, config, prefer_best=True))
 
 
 def _ranks(stage: str, config: RootConfig) -> None:

@@ -187,10 +187,9 @@ def policy_metadata(
     }
 
 
-def export_checkpoint(
-    config: RootConfig, checkpoint: Path, out_dir: Path, source_mlflow_run_id: str | None = None
-) -> Path:
-    """Export one checkpoint file into out_dir (source_mlflow_run_id: the MLflow run that trained it, if known)."""
+def exportable_payload(checkpoint: Path) -> dict[str, Any]:
+    """The checkpoint's contents, or CheckpointError if it is not a training checkpoint that records its network
+    and has finite actor weights (checked before an export stage opens its run, and again by every export)."""
     payload = load_checkpoint(checkpoint)
     infos = payload["infos"]
     arch = infos.get("architecture") if isinstance(infos, dict) else None
@@ -208,5 +207,13 @@ def export_checkpoint(
             "command NaN",
             fix="export an earlier checkpoint of the run (model_<iteration>.pt) whose weights are finite",
         )
+    return payload
+
+
+def export_checkpoint(
+    config: RootConfig, checkpoint: Path, out_dir: Path, source_mlflow_run_id: str | None = None
+) -> Path:
+    """Export one checkpoint file into out_dir (source_mlflow_run_id: the MLflow run that trained it, if known)."""
+    payload = exportable_payload(checkpoint)
     policy = InferencePolicy(actor_from_checkpoint(payload))
     return write_exported(policy, out_dir, policy_metadata(config, payload, checkpoint, source_mlflow_run_id))
