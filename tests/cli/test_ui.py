@@ -45,7 +45,8 @@ def _tree(root: int) -> list[tuple[bytes, bytes]]:
 
 
 @pytest.mark.slow
-def test_ui_serves_the_runs_store(tmp_path: Path) -> None:
+def test_ui_serves_the_runs_store(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("MLFLOW_TRACKING_URI", raising=False)  # the store output_dir gives, not one set elsewhere
     port = _free_port()
     command = [sys.executable, "-c", "from wavelander.cli.main import main; main()", "ui", f"output_dir={tmp_path}"]
     server = subprocess.Popen(

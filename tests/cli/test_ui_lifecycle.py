@@ -15,6 +15,8 @@ import pytest
 from typer.testing import CliRunner
 from wavelander.cli.main import app
 
+from wavelander.runtime.ui_server import check_port
+
 runner = CliRunner()
 
 
@@ -43,8 +45,23 @@ def test_a_busy_port_is_one_line(tmp_path: Path) -> None:
     )
 
 
+def test_a_port_whose_server_just_stopped_is_free_again() -> None:
+    """Restarting `wavelander ui` at once: the stopped server's closed connections (TIME_WAIT) are no listener."""
+    with socket.socket() as server:
+        server.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # as MLflow's server (uvicorn) binds
+        server.bind(("127.0.0.1", 0))
+        server.listen()
+        port = server.getsockname()[1]
+        with socket.create_connection(("127.0.0.1", port)) as client:
+            accepted, _ = server.accept()
+            accepted.close()  # the server's side closes first, so its end of the connection waits in TIME_WAIT
+            assert client.recv(1) == b""
+    check_port(port)
+
+
 @pytest.mark.slow
-def test_sigterm_to_ui_ends_its_server_and_frees_the_port(tmp_path: Path) -> None:
+def test_sigterm_to_ui_ends_its_server_and_frees_the_port(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("MLFLOW_TRACKING_URI", raising=False)
     port = _free_port()
     command = [sys.executable, "-m", "wavelander", "ui", f"output_dir={tmp_path}", "--port", str(port)]
     ui = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -60,6 +77,7 @@ def test_sigterm_to_ui_ends_its_server_and_frees_the_port(tmp_path: Path) -> Non
         os.kill(ui.pid, signal.SIGTERM)  # the ui process alone, as a service manager or `kill <pid>` sends it
         assert ui.wait(timeout=30) == 143
         with socket.socket() as probe:
+            probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # the health checks' TIME_WAIT is no listener
             probe.bind(("127.0.0.1", port))  # nothing is left listening
     finally:
         if ui.poll() is None:

@@ -174,7 +174,7 @@ def test_endpoint_accepts_only_the_velocity_mask_and_holds_after_the_setpoint_ti
 @pytest.mark.slow
 def test_sim_mavlink_stage_with_node_writes_results_and_logs_to_mlflow(policy_dir, tmp_path, isolated):
     """The stage as the CLI runs it: a real run context, results on disk, metrics in the MLflow store."""
-    import mlflow
+    from mlflow.tracking import MlflowClient
 
     from wavelander.deploy.sim_session import sim_mavlink
     from wavelander.runtime.run_context import run_context
@@ -190,7 +190,6 @@ def test_sim_mavlink_stage_with_node_writes_results_and_logs_to_mlflow(policy_di
     endpoint = json.loads((ctx.run_dir / "endpoint.json").read_text())
     assert flight["outcome"] == "landed" and flight["stale_descents"] == 0
     assert endpoint["touchdown"]["success"] and endpoint["setpoints_rejected"] == 0
-    mlflow.set_tracking_uri(f"sqlite:///{tmp_path}/mlflow.db")
-    run = mlflow.get_run(ctx.mlflow_run_id)
+    run = MlflowClient(tracking_uri=f"sqlite:///{tmp_path}/mlflow.db").get_run(ctx.mlflow_run_id)
     assert run.data.metrics["td_theta_td"] == pytest.approx(endpoint["touchdown"]["theta_td"])
     assert run.data.metrics["policy_ticks"] > 50

@@ -24,8 +24,10 @@ STOP_GRACE_S = 10.0
 
 
 def check_port(port: int) -> None:
-    """Refuse a port something already listens on, before MLflow prints its own long log about it."""
+    """Refuse a port something already listens on, before MLflow prints its own long log about it. The probe
+    reuses the address as the server does, so that connections of a UI just stopped (TIME_WAIT) do not count."""
     with socket.socket() as probe:
+        probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         try:
             probe.bind((HOST, port))
         except OSError:
