@@ -32,13 +32,13 @@ def test_waves_png_says_how_many_of_the_realisations_it_draws(
 
 def test_an_export_run_is_named_after_its_whole_source_run(tmp_path: Path) -> None:
     import yaml
+    from helpers.checkpoints import write_checkpoint
     from typer.testing import CliRunner
     from wavelander.cli.main import app
 
     checkpoint = tmp_path / "20260101-000000-train_wave-40deg_reward.sigma_theta-0.02_ppo.max_iterations-30"
     checkpoint = checkpoint / "checkpoints" / "model_29.pt"
-    checkpoint.parent.mkdir(parents=True)
-    checkpoint.write_bytes(b"")
+    write_checkpoint(checkpoint, iteration=29)
     result = CliRunner().invoke(app, ["export", str(checkpoint), f"output_dir={tmp_path}", "--dry-run"])
     assert result.exit_code == 0, result.output
     assert yaml.safe_load(result.stdout)["run_name"] == f"export_{checkpoint.parents[1].name}_model_29"

@@ -147,11 +147,11 @@ def test_fly_connect_reaches_the_composed_config() -> None:
     ],
 )
 def test_every_flag_is_a_config_override(tmp_path: Path, args: list[str], path: str, expected: dict) -> None:
+    from helpers.checkpoints import write_checkpoint
     from helpers.policies import TinyPolicy, save_policy
 
     save_policy(tmp_path / "p", TinyPolicy())  # paths are checked before a run (and a dry run) starts: they must exist
-    (tmp_path / "run it's").mkdir()
-    (tmp_path / "run it's" / "model_1.pt").write_bytes(b"")
+    write_checkpoint(tmp_path / "run it's" / "model_1.pt")
     args = [a.format(tmp=tmp_path) for a in args]
     expected = {k: v.format(tmp=tmp_path) if isinstance(v, str) else v for k, v in expected.items()}
     section = _dry_run(args)
