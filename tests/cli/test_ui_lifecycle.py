@@ -76,9 +76,7 @@ def test_sigterm_to_ui_ends_its_server_and_frees_the_port(tmp_path: Path, monkey
                 time.sleep(0.5)
         os.kill(ui.pid, signal.SIGTERM)  # the ui process alone, as a service manager or `kill <pid>` sends it
         assert ui.wait(timeout=30) == 143
-        with socket.socket() as probe:
-            probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # the health checks' TIME_WAIT is no listener
-            probe.bind(("127.0.0.1", port))  # nothing is left listening
+        check_port(port)  # nothing is left listening (the health checks' TIME_WAIT is no listener)
     finally:
         if ui.poll() is None:
             ui.kill()
