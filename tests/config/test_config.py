@@ -91,6 +91,7 @@ def test_wrong_type_names_the_key_and_expected_type() -> None:
         ("wave.freq_min_hz=2.0", "wave.freq_min_hz"),
         ("ppo.num_envs=0", "ppo.num_envs"),
         ("control_dt=0", "control_dt"),
+        ("ppo.foresight_loss_coef=1", "env.critic_foresight_s"),
     ],
 )
 def test_meaningless_values_are_refused_with_key_and_range(override: str, key: str) -> None:

@@ -52,10 +52,15 @@ def _train(isolated: list[str], *overrides: str) -> Any:
     return CliRunner().invoke(app, ["train", *isolated, *TINY, *overrides])
 
 
+FORESIGHT_LOSS = ["env.critic_foresight_s=0.3", "ppo.foresight_loss_coef=1.0"]
+"""A run whose PPO ends each update with the foresight phase (its head and optimiser are checkpointed too)."""
+
+
+@pytest.mark.parametrize("algorithm", [[], FORESIGHT_LOSS], ids=["ppo", "foresight_loss"])
 def test_an_interrupted_then_resumed_run_equals_an_uninterrupted_one_in_one_folder_and_mlflow_run(
-    tmp_path: Path, isolated: list[str], monkeypatch: pytest.MonkeyPatch
+    tmp_path: Path, isolated: list[str], monkeypatch: pytest.MonkeyPatch, algorithm: list[str]
 ) -> None:
-    assert _train(isolated, "run_name=whole").exit_code == 0
+    assert _train(isolated, "run_name=whole", *algorithm).exit_code == 0
     original = Trainer.on_iteration
 
     def interrupt_after_third_update(self: Trainer, summary: dict) -> None:
@@ -64,7 +69,7 @@ def test_an_interrupted_then_resumed_run_equals_an_uninterrupted_one_in_one_fold
             raise KeyboardInterrupt
 
     monkeypatch.setattr(Trainer, "on_iteration", interrupt_after_third_update)
-    cut = _train(isolated, "run_name=cut")
+    cut = _train(isolated, "run_name=cut", *algorithm)
     monkeypatch.undo()
     assert cut.exit_code == 130
     assert "goes on from model_0.pt, training the 2 iteration(s) done after it again" in cut.stderr

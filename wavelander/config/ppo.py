@@ -49,6 +49,12 @@ class PPOConfig:
     """GAE lambda."""
     clip_param: float = bounded(0.2, gt=0.0)
     """PPO clip range."""
+    foresight_loss_coef: float = bounded(0.0, ge=0.0)
+    """Weight of an auxiliary loss, after each PPO update, that trains the actor's GRU to predict the pad's tilt at
+    the critic's foresight horizons (env.critic_foresight_s > 0) through a linear head that is not deployed, with a
+    KL term holding the policy's actions where the update left them (training.foresight_ppo). The GRU then carries
+    the pad's near future the policy times its descent on; the exported policy is unchanged in shape. 0: none (PPO
+    as rsl-rl has it)."""
     entropy_coef: float = bounded(0.008, ge=0.0)
     """Entropy bonus coefficient."""
     value_loss_coef: float = bounded(1.0, ge=0.0)

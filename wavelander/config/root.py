@@ -72,9 +72,15 @@ class RootConfig:
     """What `wavelander tune` runs."""
 
     def check(self) -> tuple[list[str], str] | None:
-        """The device must name a torch device; a run either resumes or starts from other weights, not both."""
+        """The device must name a torch device; a run either resumes or starts from other weights, not both; the
+        foresight loss needs the foresight it predicts."""
         if not re.fullmatch(r"auto|cpu|cuda(:\d+)?", self.device):
             return ["device"], f"'{self.device}' is not one of auto, cpu, cuda, cuda:N"
         if self.resume is not None and self.init_from is not None:
             return ["resume", "init_from"], "resume continues a run and init_from starts a new one: give only one"
+        if self.ppo.foresight_loss_coef > 0 and self.env.critic_foresight_s <= 0:
+            return (
+                ["ppo.foresight_loss_coef", "env.critic_foresight_s"],
+                "the foresight loss predicts the pad's tilt over env.critic_foresight_s, which is 0",
+            )
         return None

@@ -24,6 +24,7 @@ from typing import Any
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
 from wavelander import atomic
+from wavelander.config.env import CRITIC_FORESIGHT_STEP_S
 from wavelander.config.root import RootConfig
 from wavelander.config.wave import WaveConfig
 from wavelander.runtime.progress_lines import Pace, clock, plain
@@ -64,7 +65,7 @@ def runner_config(config: RootConfig) -> dict[str, Any]:
         "logger": {"class_name": "wavelander.training.writer:MlflowLogWriter"},
         "torch_compile_mode": ppo.torch_compile_mode,
         "algorithm": {
-            "class_name": "PPO",
+            **_algorithm(config),
             "num_learning_epochs": ppo.num_learning_epochs,
             "num_mini_batches": ppo.num_mini_batches,
             "clip_param": ppo.clip_param,
@@ -81,6 +82,17 @@ def runner_config(config: RootConfig) -> dict[str, Any]:
         },
         "actor": {"class_name": "RNNModel", **actor_kwargs(arch)},
         "critic": {"class_name": "RNNModel", **critic},
+    }
+
+
+def _algorithm(config: RootConfig) -> dict[str, Any]:
+    """rsl-rl's PPO, or with ppo.foresight_loss_coef PPO followed by the foresight phase (training.foresight_ppo)."""
+    if config.ppo.foresight_loss_coef <= 0:
+        return {"class_name": "PPO"}
+    return {
+        "class_name": "wavelander.training.foresight_ppo:ForesightPPO",
+        "foresight_loss_coef": config.ppo.foresight_loss_coef,
+        "foresight_size": round(config.env.critic_foresight_s / CRITIC_FORESIGHT_STEP_S),
     }
 
 
