@@ -1,6 +1,6 @@
 """ppo.foresight_loss_coef: after each PPO update the actor's GRU learns to predict the pad's coming tilt (what the
-critic's foresight holds), through a head that is checkpointed but never exported; the actor's MLP and noise are
-left to PPO, and a run without the loss is rsl-rl's PPO."""
+critic's foresight holds), through a head that is checkpointed but never exported, while the policy's actions stay
+where PPO left them; the actor's MLP and noise are PPO's alone."""
 
 from __future__ import annotations
 
@@ -24,7 +24,8 @@ FORESIGHT = ["env.critic_foresight_s=0.5", "ppo.foresight_loss_coef=1.0"]
 def _algorithm_after_one_rollout() -> ForesightPPO:
     """rsl-rl's construction of the configured algorithm over a 1-D env, with one rollout in its storage."""
     torch.manual_seed(0)
-    config = compose(["ppo.num_envs=64", "ppo.num_steps_per_env=32", "ppo.num_mini_batches=2", *FORESIGHT])
+    budget = ["ppo.num_envs=64", "ppo.num_steps_per_env=32", "ppo.num_mini_batches=2", "ppo.init_noise_std=0.05"]
+    config = compose([*budget, *FORESIGHT])
     env = LandingEnv(config, 64, "cpu", seed=0)
     train_cfg = {**runner_config(config), "multi_gpu": None}
     obs = env.get_observations()
@@ -39,13 +40,21 @@ def _algorithm_after_one_rollout() -> ForesightPPO:
     return algorithm
 
 
-def test_the_foresight_phase_teaches_the_gru_the_coming_tilt_and_leaves_the_mlp_and_noise_to_ppo() -> None:
+def test_the_foresight_phase_teaches_the_gru_the_coming_tilt_and_keeps_the_actions() -> None:
+    """With a narrow action noise (0.05 m/s) the same GRU change moves the policy's distribution by a KL of 0.12
+    without the phase's KL term; with it, under 0.03."""
     algorithm = _algorithm_after_one_rollout()
     actor = algorithm._raw_actor
     untouched = {k: v.clone() for k, v in actor.state_dict().items() if not k.startswith("rnn.")}
     gru = {k: v.clone() for k, v in actor.state_dict().items() if k.startswith("rnn.")}
+    (rollouts,) = algorithm.storage.recurrent_mini_batch_generator(1, 1)
+    with torch.no_grad():
+        _, before = algorithm._actions(rollouts)
     losses = [algorithm._foresight_phase() for _ in range(40)]
     assert losses[-1] < 0.3 * losses[0], losses
+    with torch.no_grad():
+        _, after_phases = algorithm._actions(rollouts)
+    assert float(actor.distribution.kl_divergence(before, after_phases).mean()) < 0.03
     after = actor.state_dict()
     assert all(torch.equal(after[k], v) for k, v in untouched.items()), "the MLP, noise and normaliser are PPO's"
     assert any(not torch.equal(after[k], v) for k, v in gru.items()), "the GRU learns the prediction"

@@ -4,8 +4,12 @@ The critic may see the pad's coming tilt (env.critic_foresight_s); the actor may
 has to infer the coming calm windows from the tilt history, and PPO's advantage is a weak signal for that. Here a
 linear head (training only, never exported) reads the actor's GRU output and is trained to predict the critic's
 foresight, the multisine tilt every 0.1 s over the next env.critic_foresight_s, so that the prediction shapes the
-GRU's state. The phase steps the GRU and the head only (not the actor's MLP or its noise); the policy's actions move
-with its memory, and the next PPO update's ratio is taken against the actions the changed policy drew.
+GRU's state. The phase steps the GRU and the head only (not the actor's MLP or its noise), at ppo.learning_rate.
+As in phasic policy gradient's auxiliary phase, its loss is ppo.foresight_loss_coef x the prediction's error plus
+the KL divergence of the policy from where PPO's update left it (beta_clone = 1), so the memory learns the
+prediction in the directions the actions do not read: without that term a fine-tune from the shipped policy fell
+to a constant descent within 20 iterations, the GRU rewritten under the MLP that reads it. Under Adam only that
+ratio matters, not the loss's scale.
 """
 
 from __future__ import annotations
@@ -17,13 +21,16 @@ from rsl_rl.algorithms import PPO
 from rsl_rl.utils import unpad_trajectories
 from torch import nn
 
+FORESIGHT_EPOCHS = 2
+"""Passes of the phase over the rollouts: the KL term has no gradient on its first step (the policy is still where
+the phase found it), so it takes a second pass to bring back what the first moved."""
+
 FORESIGHT_SCALE_RAD = 0.1
 """The predicted tilts are in units of the paper's success bound (0.10 rad), so that the loss is of order one."""
 
 
 class ForesightPPO(PPO):
-    """PPO whose update ends with one epoch of the foresight loss over the same rollouts, at the learning rate PPO's
-    schedule has reached."""
+    """PPO whose update ends with FORESIGHT_EPOCHS passes of the foresight loss over the same rollouts."""
 
     def __init__(self, *args: Any, foresight_loss_coef: float, foresight_size: int, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
@@ -41,22 +48,32 @@ class ForesightPPO(PPO):
         return losses
 
     def _foresight_phase(self) -> float:
-        total = 0.0
-        for group in self.foresight_optimizer.param_groups:
-            group["lr"] = self.learning_rate
-        batches = self.storage.recurrent_mini_batch_generator(self.num_mini_batches, 1)
-        for batch in batches:
-            latent = self.actor.get_latent(batch.observations, batch.masks, batch.hidden_states[0])
-            target = unpad_trajectories(batch.observations["critic"], batch.masks)[..., -self.foresight_size :]
-            mse = (self.foresight_head(latent) - target / FORESIGHT_SCALE_RAD).pow(2).mean()
-            self.foresight_optimizer.zero_grad()
-            (self.foresight_loss_coef * mse).backward()
-            if self.is_multi_gpu:
-                self._reduce_foresight_gradients()
-            nn.utils.clip_grad_norm_(self.foresight_optimizer.param_groups[0]["params"], self.max_grad_norm)
-            self.foresight_optimizer.step()
-            total += mse.item()
-        return total / self.num_mini_batches
+        batches = list(self.storage.recurrent_mini_batch_generator(self.num_mini_batches, 1))
+        with torch.no_grad():
+            before = [self._actions(batch)[1] for batch in batches]
+        losses = []
+        for _ in range(FORESIGHT_EPOCHS):
+            for batch, kept in zip(batches, before, strict=True):
+                latent, now = self._actions(batch, detach=False)
+                target = unpad_trajectories(batch.observations["critic"], batch.masks)[..., -self.foresight_size :]
+                mse = (self.foresight_head(latent) - target / FORESIGHT_SCALE_RAD).pow(2).mean()
+                kl = self.actor.get_kl_divergence(kept, now).mean()
+                self.foresight_optimizer.zero_grad()
+                (self.foresight_loss_coef * mse + kl).backward()
+                if self.is_multi_gpu:
+                    self._reduce_foresight_gradients()
+                nn.utils.clip_grad_norm_(self.foresight_optimizer.param_groups[0]["params"], self.max_grad_norm)
+                self.foresight_optimizer.step()
+                losses.append(mse.item())
+        return sum(losses) / len(losses)
+
+    def _actions(self, batch: Any, detach: bool = True) -> tuple[torch.Tensor, tuple[torch.Tensor, ...]]:
+        """The actor's GRU output on a padded mini-batch and its action distribution's parameters (set without a
+        sample, so the phase leaves torch's random stream as PPO's update left it)."""
+        latent = self.actor.get_latent(batch.observations, batch.masks, batch.hidden_states[0])
+        self.actor.distribution.update(self.actor.mlp(latent))
+        params = tuple(self.actor.output_distribution_params)
+        return latent, tuple(p.detach() for p in params) if detach else params
 
     def _reduce_foresight_gradients(self) -> None:
         params = [p for p in self.foresight_optimizer.param_groups[0]["params"] if p.grad is not None]
