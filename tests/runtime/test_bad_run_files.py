@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 import torch
+from helpers.checkpoints import write_checkpoint
 from typer.testing import CliRunner
 from wavelander.cli.main import app
 
@@ -26,21 +27,12 @@ def test_exporting_a_checkpoint_without_its_architecture_is_one_line(tmp_path: P
 
 
 def test_exporting_a_checkpoint_with_nan_weights_is_one_line(tmp_path: Path) -> None:
-    from rsl_rl.models import RNNModel
-    from tensordict import TensorDict
-
-    from wavelander.config import compose
-    from wavelander.training.export import actor_kwargs, architecture
-
-    arch = architecture(compose([]))
-    obs = TensorDict({"policy": torch.zeros(1, 4)}, batch_size=[1])
-    weights = RNNModel(obs, {"actor": ["policy"]}, "actor", 1, **actor_kwargs(arch)).state_dict()
+    checkpoint = write_checkpoint(tmp_path / "model_3.pt", iteration=3)
+    payload = torch.load(checkpoint, weights_only=True)
+    weights = payload["actor_state_dict"]
     name = next(k for k, v in weights.items() if v.is_floating_point() and "mlp" in k)
     weights[name][0] = float("nan")
-    checkpoint = tmp_path / "model_3.pt"
-    torch.save(
-        {"actor_state_dict": weights, "critic_state_dict": {}, "iter": 3, "infos": {"architecture": arch}}, checkpoint
-    )
+    torch.save(payload, checkpoint)
     line = _one_error(CliRunner().invoke(app, ["export", str(checkpoint), f"output_dir={tmp_path}"]))
     assert f"checkpoint {checkpoint} has non-finite actor weights ({name})" in line and "fix: export an earlier" in line
 
