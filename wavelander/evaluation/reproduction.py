@@ -28,7 +28,7 @@ EXTENDED_DISTURBANCES = ("mass_light", "mass_heavy")
 run: a vehicle 0.6x and 1.45x its nominal mass."""
 FORESIGHT_HORIZONS = (0.5, 1.0, 2.0, 4.0)
 """Oracle horizons (eval.oracle.horizon_s, s) that `reproduce --extended` runs beside the full-horizon oracle: the
-ceiling of a deck-motion predictor of that horizon (issue 27)."""
+ceiling of a perfect predictor of that horizon, the pad's noise to come included (issue 27)."""
 PAPER_WAVES = ("30deg", "40deg", "60deg")
 """The paper's bounds: the grid's waves (those of them in it) on which the foresight horizons, the realistic
 vehicles and the moving decks run."""
@@ -164,7 +164,8 @@ def foresight_markdown(summary: dict[str, Any], horizons: dict[float, dict[str, 
         f"## The value of foresight ({summary['seeds']} paired seeds per cell)",
         "",
         "Success of the oracle that knows the pad's future only H s ahead (eval.oracle.horizon_s=H): the ceiling "
-        "of a deck-motion predictor of that horizon, beside the policy's, which sees none.",
+        "of a perfect predictor of that horizon (it foresees the pad's noise too, which no wave model can), beside "
+        "the policy's, which sees none.",
         "",
     ]
     body = []

@@ -2,8 +2,9 @@
 touchdown instant with the lowest tilt for a hold-then-dive path under the same +-command limit, re-planning until
 the dive starts. It bounds what a vertical strategy on this interface can achieve (and measures how close the
 others come). With eval.oracle.horizon_s shorter than the episode (issue 27) it knows the future only that far
-ahead: it waits low and dives at the first calm-enough instant it sees, the ceiling of a deck-motion predictor of
-that horizon. The planner is a pure function of arrays; the strategy class only keeps per-row state.
+ahead: it waits low and dives at the first calm-enough instant it sees, the ceiling of a perfect predictor of that
+horizon, one that foresees the pad's noise too (no wave model can; section 14 of docs/experiments measures what a
+deployable decision reaches). The planner is a pure function of arrays; the strategy class only keeps per-row state.
 """
 
 from __future__ import annotations
