@@ -58,13 +58,19 @@ def files(run_dir: Path) -> list[str]:
     return sorted(str(path.relative_to(run_dir)) for path in run_dir.rglob("*") if path.is_file())
 
 
+FORESIGHT_LOSS = ["env.critic_foresight_s=0.3", "ppo.foresight_loss_coef=1.0"]
+"""PPO with the foresight phase, whose GRU and head gradients are averaged over the ranks too: a rank that stepped
+on its own gradients would hold other GRU weights at the next update's digest."""
+
+
 @pytest.mark.slow
+@pytest.mark.parametrize("algorithm", [[], FORESIGHT_LOSS], ids=["ppo", "foresight_loss"])
 def test_two_processes_hold_the_same_weights_after_every_update_and_write_one_run(
-    tmp_path: Path, isolated: list[str]
+    tmp_path: Path, isolated: list[str], algorithm: list[str]
 ) -> None:
     weights = tmp_path / "weights"
     weights.mkdir()
-    result = torchrun(tmp_path / "two", "ppo.max_iterations=2", "run_name=two", WEIGHTS_DIR=str(weights))
+    result = torchrun(tmp_path / "two", "ppo.max_iterations=2", "run_name=two", *algorithm, WEIGHTS_DIR=str(weights))
     assert result.returncode == 0, result.stderr[-3000:]
 
     digests = [(weights / f"rank{rank}.txt").read_text().split() for rank in (0, 1)]
@@ -75,7 +81,7 @@ def test_two_processes_hold_the_same_weights_after_every_update_and_write_one_ru
     assert len(runs) == 1  # rank 1 made no folder of its own
     assert [line for line in result.stdout.splitlines() if line.startswith("run folder:")] == [f"run folder: {runs[0]}"]
     assert result.stderr.count("(2/2 done)") == 1  # only rank 0 reports
-    full = stage_overrides("train", [*isolated, *TINY, "ppo.max_iterations=2", "run_name=one"])
+    full = stage_overrides("train", [*isolated, *TINY, "ppo.max_iterations=2", "run_name=one", *algorithm])
     alone = run_stage("train", compose(full), full)
     assert files(runs[0]) == files(alone)
 
