@@ -7,8 +7,9 @@ foresight, the multisine tilt every 0.1 s over the next env.critic_foresight_s, 
 GRU's state. The phase steps the GRU and the head only (not the actor's MLP or its noise), at ppo.learning_rate.
 As in phasic policy gradient's auxiliary phase, its loss is ppo.foresight_loss_coef x the prediction's error plus
 the KL divergence of the policy from where PPO's update left it (beta_clone = 1), so the memory learns the
-prediction in the directions the actions do not read: without that term a fine-tune from the shipped policy fell
-to a constant descent within 20 iterations, the GRU rewritten under the MLP that reads it. Under Adam only that
+prediction in the directions the actions do not read: without that term (and at PPO's adaptive rate) a fine-tune
+from the shipped policy fell to a constant descent within 20 iterations, the GRU rewritten under the MLP that reads
+it. Under Adam only that
 ratio matters, not the loss's scale.
 """
 
