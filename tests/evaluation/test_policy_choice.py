@@ -59,6 +59,17 @@ def test_fly_dry_run_names_the_shipped_policy_or_the_given_one(tmp_path: Path, c
     assert given.exit_code == 0 and f"policy: {trained}" in given.output
 
 
+@pytest.mark.parametrize("command", [["eval"], ["fly"], ["sim-mavlink", "--with-node"]])
+def test_policy_shipped_names_the_shipped_policy_beside_newer_exports(tmp_path: Path, command: list[str]) -> None:
+    """`--policy shipped` (as `init_from=shipped` in train) compares against the shipped policy in a folder of one's
+    own runs, where the implicit pick would take the newest export."""
+    trained, _ = _train_then_sweep(tmp_path)
+    result = runner.invoke(app, [*command, f"output_dir={tmp_path}", "--policy", "shipped", "--dry-run"])
+    assert result.exit_code == 0, result.output
+    assert f"policy: {shipped_policy()} (the shipped policy)" in result.output and str(trained) not in result.output
+    assert choose_policy("shipped", str(tmp_path), backend="onnx").path == shipped_policy().with_name("policy.onnx")
+
+
 def test_a_folder_without_a_policy_says_so_and_leaves_no_run_folder(tmp_path: Path) -> None:
     empty = tmp_path / "empty"
     empty.mkdir()

@@ -67,10 +67,12 @@ ablation cell's (a sweep's test policies live under ablate/)."""
 
 def choose_policy(path: str | None, output_dir: str, backend: str = "torchscript", search: bool = True) -> PolicyChoice:
     """The policy to fly, in this order: `path` (a file, or a folder holding policy.pt or exported/policy.pt;
-    policy.onnx for the onnx backend), else (with `search`) the newest export of a train or export run under
-    output_dir, else the shipped one. `fly` passes search=False: a real vehicle flies only what it was given or the
-    shipped policy."""
+    policy.onnx for the onnx backend; `shipped` names the shipped one, as init_from=shipped does), else (with
+    `search`) the newest export of a train or export run under output_dir, else the shipped one. `fly` passes
+    search=False: a real vehicle flies only what it was given or the shipped policy."""
     name = "policy.onnx" if backend == "onnx" else "policy.pt"
+    if path == "shipped":
+        return PolicyChoice(shipped_policy().with_name(name), "the shipped policy")
     if path is not None:
         candidate = Path(path)
         for option in (candidate, candidate / name, candidate / "exported" / name):
@@ -87,7 +89,9 @@ def choose_policy(path: str | None, output_dir: str, backend: str = "torchscript
                 f"the folder {path} holds no policy (no policy.pt, no exported/policy.pt)",
                 fix="pass --policy an exported policy.pt, its folder, or a run folder with exported/",
             )
-        raise CheckpointError(f"policy file not found: {path}", fix="pass --policy PATH/TO/exported/policy.pt")
+        raise CheckpointError(
+            f"policy file not found: {path}", fix="pass --policy PATH/TO/exported/policy.pt, or --policy shipped"
+        )
     if not search:
         return PolicyChoice(shipped_policy().with_name(name), "the shipped policy; --policy picks another")
     root = Path(output_dir)
