@@ -9,8 +9,7 @@ As in phasic policy gradient's auxiliary phase, its loss is ppo.foresight_loss_c
 the KL divergence of the policy from where PPO's update left it (beta_clone = 1), so the memory learns the
 prediction in the directions the actions do not read: without that term (and at PPO's adaptive rate) a fine-tune
 from the shipped policy fell to a constant descent within 20 iterations, the GRU rewritten under the MLP that reads
-it. Under Adam only that
-ratio matters, not the loss's scale.
+it. Under Adam only that ratio matters, not the loss's scale.
 """
 
 from __future__ import annotations
@@ -19,7 +18,7 @@ from typing import Any
 
 import torch
 from rsl_rl.algorithms import PPO
-from rsl_rl.utils import unpad_trajectories
+from rsl_rl.utils import reduce_gradients_in_buckets, unpad_trajectories
 from torch import nn
 
 FORESIGHT_EPOCHS = 2
@@ -61,9 +60,10 @@ class ForesightPPO(PPO):
                 kl = self.actor.get_kl_divergence(kept, now).mean()
                 self.foresight_optimizer.zero_grad()
                 (self.foresight_loss_coef * mse + kl).backward()
+                params = self.foresight_optimizer.param_groups[0]["params"]
                 if self.is_multi_gpu:
-                    self._reduce_foresight_gradients()
-                nn.utils.clip_grad_norm_(self.foresight_optimizer.param_groups[0]["params"], self.max_grad_norm)
+                    reduce_gradients_in_buckets(params, self.gpu_world_size, self.grad_reduce_bucket_mb)
+                nn.utils.clip_grad_norm_(params, self.max_grad_norm)
                 self.foresight_optimizer.step()
                 losses.append(mse.item())
         return sum(losses) / len(losses)
@@ -75,17 +75,6 @@ class ForesightPPO(PPO):
         self.actor.distribution.update(self.actor.mlp(latent))
         params = tuple(self.actor.output_distribution_params)
         return latent, tuple(p.detach() for p in params) if detach else params
-
-    def _reduce_foresight_gradients(self) -> None:
-        params = [p for p in self.foresight_optimizer.param_groups[0]["params"] if p.grad is not None]
-        flat = torch.cat([p.grad.view(-1) for p in params])
-        torch.distributed.all_reduce(flat, op=torch.distributed.ReduceOp.SUM)
-        flat /= self.gpu_world_size
-        offset = 0
-        for p in params:
-            n = p.numel()
-            p.grad.copy_(flat[offset : offset + n].view_as(p.grad))
-            offset += n
 
     def broadcast_parameters(self) -> None:
         """rsl-rl's broadcast of actor and critic, and the foresight head's from rank 0."""
