@@ -95,6 +95,10 @@ class EnvConfig:
     calm window is coming scores the policy's timing with less noise. 0: none (the paper's critic). A start from a
     checkpoint with a narrower critic input gets the new inputs at zero weight (its values unchanged at first)."""
 
+    def critic_foresight_steps(self) -> int:
+        """How many future tilts the critic sees (every CRITIC_FORESIGHT_STEP_S up to critic_foresight_s)."""
+        return round(self.critic_foresight_s / CRITIC_FORESIGHT_STEP_S)
+
     def check(self) -> tuple[list[str], str] | None:
         """Cross-field consistency: ranges must not be inverted; every drawn vehicle must be able to hover."""
         if self.observation not in OBSERVATION_KINDS:

@@ -139,7 +139,7 @@ class LandingEnv(VecEnv):
         self.obs_size = observation_size(config.env.observation)
         noise_std = [config.env.obs_noise_height] * 2 + [config.env.obs_noise_attitude] * (self.obs_size - 2)
         self.noise_scale = torch.tensor(noise_std, device=device)
-        horizons = round(config.env.critic_foresight_s / CRITIC_FORESIGHT_STEP_S)
+        horizons = config.env.critic_foresight_steps()
         self.foresight = torch.arange(1, horizons + 1, device=device) * CRITIC_FORESIGHT_STEP_S
         params = multisine.sample_params(config.wave, self.rng, n, tilt_scale).to_torch(device)
         self.wave_params = params

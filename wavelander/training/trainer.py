@@ -24,7 +24,6 @@ from typing import Any
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
 from wavelander import atomic
-from wavelander.config.env import CRITIC_FORESIGHT_STEP_S
 from wavelander.config.root import RootConfig
 from wavelander.config.wave import WaveConfig
 from wavelander.runtime.progress_lines import Pace, clock, plain
@@ -92,7 +91,7 @@ def _algorithm(config: RootConfig) -> dict[str, Any]:
     return {
         "class_name": "wavelander.training.foresight_ppo:ForesightPPO",
         "foresight_loss_coef": config.ppo.foresight_loss_coef,
-        "foresight_size": round(config.env.critic_foresight_s / CRITIC_FORESIGHT_STEP_S),
+        "foresight_size": config.env.critic_foresight_steps(),
     }
 
 
