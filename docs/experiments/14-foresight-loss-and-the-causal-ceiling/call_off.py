@@ -1,8 +1,9 @@
 """A late call-off on top of the shipped policy: does the last tenth of a second hold the missing 60 deg landings?
 
-In the 1-D env, flown as the validation flies a bound (512 episodes, seed 0), the shipped policy flies as it is,
-except that below a height h_g above the pad, whenever its own (noisy) observation of the tilt extrapolated by
-0.1 s of its rate exceeds c, the command is the full climb instead. Success and landed fractions per (h_g, c).
+In the 1-D env, on the validation's own episodes of a bound (training.validation.run_validation, 512 of them), the
+shipped policy flies as it is, except that below a height h_g above the pad, whenever its own (noisy) observation of
+the tilt extrapolated by 0.1 s of its rate exceeds c, the command is the full climb instead. Success and landed
+fractions per (h_g, c).
 
 Run from the repository root: python docs/experiments/14-foresight-loss-and-the-causal-ceiling/call_off.py
 """
@@ -15,39 +16,30 @@ import torch
 
 from wavelander.config import compose
 from wavelander.policies import shipped_policy
-from wavelander.training.env import LandingEnv
-from wavelander.training.validation import on_bound
+from wavelander.training.validation import on_bound, run_validation
 
 EPISODES = 512
 LEAD_S = 0.1
 """How far ahead the call-off extrapolates the tilt: the shipped policy's median commitment time (commitment.py)."""
 
 
-def fly(wave: str, height: float, bound: float, seed: int = 0) -> tuple[float, float]:
-    """Success and landed fractions of the shipped policy with the call-off (height < 0: none)."""
+def fly(wave: str, height: float, bound: float) -> tuple[float, float]:
+    """Success and landed fractions of the shipped policy with the call-off (height < 0: none), on the validation's
+    own episodes of the bound."""
     config = on_bound(compose(["experiment=finetune"]), compose([f"wave={wave}"]).wave)
-    env = LandingEnv(config, EPISODES, "cpu", seed=seed)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        policy = torch.jit.load(shipped_policy(), map_location="cpu")
-    hidden = torch.zeros(policy.rnn.num_layers, EPISODES, policy.rnn.hidden_size)
-    obs = env.get_observations()["policy"]
-    ended, landed, success = (torch.zeros(EPISODES, dtype=torch.bool) for _ in range(3))
-    with torch.no_grad():
-        for _ in range(int(config.eval.time_limit_s / config.control_dt) + 1):
-            action, hidden = policy(obs, hidden)
-            call_off = (obs[:, 0] < height) & (obs[:, 2] + LEAD_S * obs[:, 3] > bound)
-            action = torch.where(call_off[:, None], torch.full_like(action, config.env.action_clip), action)
-            out, _, done, extras = env.step(action)
-            first = done.bool() & ~ended
-            contact = extras["outcome"]["contact"]
-            landed |= first & contact
-            success |= first & contact & (extras["outcome"]["tilt"] <= config.eval.success_threshold)
-            ended |= done.bool()
-            obs = out["policy"]
-            if ended.all():
-                break
-    return success.float().mean().item(), landed.float().mean().item()
+        shipped = torch.jit.load(shipped_policy(), map_location="cpu")
+
+    def policy(obs: torch.Tensor, hidden: torch.Tensor | None) -> tuple[torch.Tensor, torch.Tensor]:
+        if hidden is None:
+            hidden = torch.zeros(shipped.rnn.num_layers, obs.shape[0], shipped.rnn.hidden_size)
+        action, hidden = shipped(obs, hidden)
+        call_off = (obs[:, 0] < height) & (obs[:, 2] + LEAD_S * obs[:, 3] > bound)
+        return torch.where(call_off[:, None], torch.full_like(action, config.env.action_clip), action), hidden
+
+    result = run_validation(policy, config, EPISODES)
+    return result["success"], result["touchdown"]
 
 
 def main() -> None:
